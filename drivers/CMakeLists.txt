@@ -1,0 +1,1 @@
+# Owned by its module; see the README for the layout.
