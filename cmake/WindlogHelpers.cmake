@@ -13,6 +13,9 @@ if(WINDLOG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12's -Wmaybe-uninitialized is unreliable under the sanitizers' instrumentation (false
+  # positives inside Boost.Beast's buffers); the Release build keeps the warning as an error.
+  target_compile_options(windlog_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
 
 # windlog_module(NAME [SOURCES...] DEPS ...): a static library for one module. Sources default
