@@ -1,10 +1,24 @@
 # windlog: the command-line tool. CLI11 is a heavy header, so only main.cpp includes it; each
 # subcommand lives in its own cmd_*.cpp behind the plain option structs of commands.hpp.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/output*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/output*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/csv_series.cpp)
 add_executable(windlog main.cpp ${cli_sources})
 target_include_directories(windlog PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(windlog PRIVATE windlog_wind CLI11::CLI11 nlohmann_json::nlohmann_json
-  fmt::fmt windlog_warnings)
+target_link_libraries(windlog PRIVATE windlog_wind windlog_store windlog_lutron windlog_serial
+  windlog_discovery CLI11::CLI11
+  nlohmann_json::nlohmann_json fmt::fmt windlog_warnings)
+# issue #5: `windlog subscribe` decodes frames with the daemon's protocol library; Asio's
+# scheduler trips GCC 12's -Wnull-dereference once inlined (see daemon/CMakeLists.txt).
+target_link_libraries(windlog PRIVATE windlog_daemon_protocol Threads::Threads)
+set_property(SOURCE cmd_subscribe.cpp APPEND PROPERTY COMPILE_OPTIONS -Wno-null-dereference)
 install(TARGETS windlog RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-windlog_add_tests(DEPS windlog_wind nlohmann_json::nlohmann_json)
+windlog_add_tests(DEPS windlog_wind windlog_store nlohmann_json::nlohmann_json)
+if(TARGET cli_fit_test)
+  add_dependencies(cli_fit_test windlog)  # it runs the built binary
+endif()
+if(TARGET cli_monitor_test)
+  add_dependencies(cli_monitor_test windlog am4204-sim)  # runs both binaries on a pty
+endif()
+if(TARGET cli_ports_test)
+  add_dependencies(cli_ports_test windlog)  # runs the built binary
+endif()

@@ -19,6 +19,136 @@ struct PaperOptions {
 };
 int run_paper(const PaperOptions& opt);
 
+// windlog fit: one Olesen fit of a CSV series (cli/cmd_fit.cpp, docs/science.md).
+struct FitCommandOptions {
+  std::string csv_path;
+  std::optional<std::string> column;  // default: speed_ms, else the first numeric column
+  double dt_s = 1.0;
+  double height_m = 3.0;
+  double roughness_m = 0.3;
+  std::string mode = "free";  // free | paper
+  bool integral = false;      // add the in-band variance residual (IV)
+  int bins_per_decade = 10;
+  bool hann = false;
+  std::string detrend = "mean";  // mean | linear
+  bool json = false;
+};
+int run_fit(const FitCommandOptions& opt);
+
+// ---- section: store (issue #4) ---------------------------------------------------------------
+// The recorded-sessions subcommands (docs/cli.md). db is --db, else $WINDLOG_DB, else
+// kDefaultDbPath. Listings print a table, or JSON with --json.
+inline constexpr const char* kDefaultDbPath = "/var/lib/windlogd/windlog.db";
+std::string default_db_path();  // $WINDLOG_DB if set and non-empty, else kDefaultDbPath
+
+struct SessionsOptions {
+  std::string db;
+  bool json = false;
+};
+int run_sessions(const SessionsOptions& opt);
+
+struct StatsOptions {
+  std::string db;
+  std::int64_t session = 0;
+  std::int64_t window = 1024;  // samples per window
+  bool json = false;
+};
+int run_stats(const StatsOptions& opt);
+
+struct FitsOptions {
+  std::string db;
+  std::int64_t session = 0;
+  bool json = false;
+};
+int run_fits(const FitsOptions& opt);
+
+struct EventsOptions {
+  std::string db;
+  std::int64_t session = 0;
+  bool json = false;
+};
+int run_events(const EventsOptions& opt);
+
+struct ExportOptions {
+  std::string db;
+  std::int64_t session = 0;
+  std::string from, to;        // epoch ms or ISO-8601 UTC; empty: unbounded
+  std::string format = "csv";  // csv | json
+};
+int run_export(const ExportOptions& opt);
+
+struct ImportOptions {
+  std::string db;
+  std::string file;
+  std::string site;
+  double height_m = 0;
+  double roughness_m = 0;
+  double dt_s = 1.0;
+  std::string terrain;
+  std::string start;  // origin of t_s / --dt rows; empty: now
+  bool json = false;
+};
+int run_import(const ImportOptions& opt);
+
+// ---- section: meter (issue #3) ---------------------------------------------------------------
+struct MonitorOptions {
+  std::string port;        // a tty path, or "auto"
+  std::string replay;      // instead of --port: decode a capture file
+  std::string vid_pid;     // --port auto: comma-separated VID:PID list; empty: the defaults
+  std::int64_t count = 0;  // exit after this many lines (readings or samples); 0: never
+  double timeout_s = 0;    // give up (exit 1) after this long; 0: never
+  bool json = false;
+  bool samples = false;               // print the reducer's 1 Hz samples instead of readings
+  std::string sample_clock = "host";  // with --samples: host | frames
+};
+int run_monitor(const MonitorOptions& opt);
+
+struct PortsOptions {
+  bool json = false;
+};
+int run_ports(const PortsOptions& opt);
+
+// ---- section: synthesis (issue #2) -----------------------------------------------------------
+// windlog synth: a field of M points x N samples of u (with the mean) and v, as CSV
+// (cli/cmd_synth.cpp, docs/synthesis.md).
+struct SynthOptions {
+  std::string preset;                 // case1 | case2 | case3; empty: --params
+  std::string params;                 // "A,B,alpha,beta,gamma" (Eq. 9)
+  std::optional<double> mean_ms;      // U at the sensor height (required with --params)
+  std::optional<double> sigma_ms;     // target sigma_u (required with --params)
+  std::optional<double> height_m;     // z (required with --params)
+  std::optional<double> roughness_m;  // z0 (required with --params)
+  std::int64_t points = 1;
+  std::int64_t samples = 1024;
+  double dt_s = 1.0;
+  std::uint64_t seed = 1;
+  std::optional<double> lowcut_hz;  // Step 3, with --measured
+  std::string measured;             // CSV of the measured series
+  std::optional<std::string> column;
+  double measured_dt_s = 1.0;
+  std::optional<double> target_height_m;  // power-law scaling (Eq. 1)
+  double spacing_m = 1.0;                 // lateral spacing (informational, in the summary)
+  std::string out;                        // CSV path, or "-" for stdout
+};
+int run_synth(const SynthOptions& opt);
+
+// ---- section: stream client (issue #5) -------------------------------------------------------
+struct SubscribeOptions {
+  std::string url = "ws://127.0.0.1:8765/v1/stream";
+  std::string grid = "16x16";     // NXxNY
+  std::string spacing_m = "0.5";  // DX[xDY], metres
+  double rate_hz = 30;
+  std::optional<double> height_m;  // default: the sensor height
+  std::string components = "uv";   // any of u, v
+  long count = 0;                  // frames, then exit; 0: until interrupted
+  bool json = false;               // JSON lines (frames summarised, server messages verbatim)
+  bool events = false;             // also subscribe to the fits channel
+  std::string out;                 // append raw frames (docs/protocol.md section 4) here
+  std::string token;
+  double timeout_s = 10;  // give up when no frame arrives for this long
+};
+int run_subscribe(const SubscribeOptions& opt);
+
 // ---- end of sections -------------------------------------------------------------------------
 
 }  // namespace windlog::cli

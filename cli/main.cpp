@@ -19,6 +19,170 @@ int main(int argc, char** argv) {
   paper_cmd->add_flag("--json", paper.json, "Print JSON");
   paper_cmd->callback([&] { rc = run_paper(paper); });
 
+  FitCommandOptions fit;
+  auto* fit_cmd = app.add_subcommand("fit", "Fit the Olesen spectrum (Eq. 9) to one CSV series");
+  fit_cmd->add_option("--csv", fit.csv_path, "CSV file with a header row")->required();
+  fit_cmd->add_option("--column", fit.column,
+                      "Column to read (default: speed_ms, else first numeric)");
+  fit_cmd->add_option("--dt", fit.dt_s, "Sample interval in s")->capture_default_str();
+  fit_cmd->add_option("--height", fit.height_m, "Sensor height z in m")->required();
+  fit_cmd->add_option("--roughness", fit.roughness_m, "Roughness length z0 in m")->required();
+  fit_cmd->add_option("--mode", fit.mode, "free: fit A,B,alpha,gamma; paper: pin the peak")
+      ->check(CLI::IsMember({"free", "paper"}))
+      ->capture_default_str();
+  fit_cmd->add_flag("--integral", fit.integral, "Add the in-band variance residual (IV)");
+  fit_cmd->add_option("--bins-per-decade", fit.bins_per_decade, "Log bins per decade")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  fit_cmd->add_flag("--hann", fit.hann, "Apply a Hann window to the periodogram");
+  fit_cmd->add_option("--detrend", fit.detrend, "mean or linear")
+      ->check(CLI::IsMember({"mean", "linear"}))
+      ->capture_default_str();
+  fit_cmd->add_flag("--json", fit.json, "Print one JSON object");
+  fit_cmd->callback([&] { rc = run_fit(fit); });
+
+  // ---- section: store (issue #4) -------------------------------------------------------------
+  const std::string db_default = default_db_path();
+  auto add_db = [&](CLI::App* cmd, std::string& db) {
+    db = db_default;
+    cmd->add_option("--db", db, "Database file (env WINDLOG_DB)")->capture_default_str();
+  };
+  SessionsOptions sessions;
+  auto* sessions_cmd = app.add_subcommand("sessions", "List recorded sessions");
+  add_db(sessions_cmd, sessions.db);
+  sessions_cmd->add_flag("--json", sessions.json, "Print JSON");
+  sessions_cmd->callback([&] { rc = run_sessions(sessions); });
+
+  StatsOptions stats;
+  auto* stats_cmd = app.add_subcommand("stats", "Table 1 statistics of a session, per window");
+  add_db(stats_cmd, stats.db);
+  stats_cmd->add_option("SESSION", stats.session, "Session id")->required();
+  stats_cmd->add_option("--window", stats.window, "Samples per window")
+      ->capture_default_str()
+      ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 30));
+  stats_cmd->add_flag("--json", stats.json, "Print JSON");
+  stats_cmd->callback([&] { rc = run_stats(stats); });
+
+  FitsOptions fits;
+  auto* fits_cmd = app.add_subcommand("fits", "Table 3 fits of a session over time");
+  add_db(fits_cmd, fits.db);
+  fits_cmd->add_option("SESSION", fits.session, "Session id")->required();
+  fits_cmd->add_flag("--json", fits.json, "Print JSON");
+  fits_cmd->callback([&] { rc = run_fits(fits); });
+
+  EventsOptions events;
+  auto* events_cmd = app.add_subcommand("events", "Events of a session");
+  add_db(events_cmd, events.db);
+  events_cmd->add_option("SESSION", events.session, "Session id")->required();
+  events_cmd->add_flag("--json", events.json, "Print JSON");
+  events_cmd->callback([&] { rc = run_events(events); });
+
+  ExportOptions exp;
+  auto* export_cmd = app.add_subcommand("export", "Stream a session's samples as CSV or JSON");
+  add_db(export_cmd, exp.db);
+  export_cmd->add_option("SESSION", exp.session, "Session id")->required();
+  export_cmd->add_option("--from", exp.from, "First t (epoch ms or ISO-8601 UTC), inclusive");
+  export_cmd->add_option("--to", exp.to, "Last t (epoch ms or ISO-8601 UTC), exclusive");
+  export_cmd->add_option("--format", exp.format, "csv or json")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"csv", "json"}));
+  export_cmd->callback([&] { rc = run_export(exp); });
+
+  ImportOptions imp;
+  auto* import_cmd = app.add_subcommand("import", "Load a CSV series as a new session");
+  add_db(import_cmd, imp.db);
+  import_cmd->add_option("FILE", imp.file, "CSV file with speed_ms [, t_ms | t_s, temp_c]")
+      ->required();
+  import_cmd->add_option("--site", imp.site, "Site name")->required();
+  import_cmd->add_option("--height", imp.height_m, "Sensor height above ground, m")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  import_cmd->add_option("--roughness", imp.roughness_m, "Roughness length z0, m")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  import_cmd->add_option("--dt", imp.dt_s, "Sample spacing without a time column, s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  import_cmd->add_option("--terrain", imp.terrain, "Terrain label (e.g. suburban)");
+  import_cmd->add_option("--start", imp.start, "Time of t_s = 0 / the first row (default now)");
+  import_cmd->add_flag("--json", imp.json, "Print the result as JSON");
+  import_cmd->callback([&] { rc = run_import(imp); });
+
+  // ---- section: meter (issue #3) -------------------------------------------------------------
+  MonitorOptions mon;
+  auto* monitor_cmd =
+      app.add_subcommand("monitor", "Show what the meter sends, one line per reading");
+  auto* mon_port = monitor_cmd->add_option("--port", mon.port, "Serial port path, or auto");
+  auto* mon_replay =
+      monitor_cmd->add_option("--replay", mon.replay, "Decode a capture file instead of a port");
+  mon_port->excludes(mon_replay);
+  monitor_cmd->add_option("--vid-pid", mon.vid_pid,
+                          "--port auto: adapters to prefer, e.g. 0403:6001,10c4:ea60");
+  monitor_cmd->add_option("--count", mon.count, "Exit after N lines (0: run until SIGINT)")
+      ->check(CLI::NonNegativeNumber);
+  monitor_cmd->add_option("--timeout", mon.timeout_s, "Give up after S seconds (exit 1)")
+      ->check(CLI::NonNegativeNumber);
+  monitor_cmd->add_flag("--json", mon.json, "One JSON object per line; counters last");
+  monitor_cmd->add_flag("--samples", mon.samples, "Print the 1 Hz samples, not the readings");
+  monitor_cmd->add_option("--sample-clock", mon.sample_clock, "With --samples: host or frames")
+      ->check(CLI::IsMember({"host", "frames"}))
+      ->capture_default_str();
+  monitor_cmd->callback([&] { rc = run_monitor(mon); });
+
+  PortsOptions ports;
+  auto* ports_cmd = app.add_subcommand("ports", "List serial ports (what --port auto sees)");
+  ports_cmd->add_flag("--json", ports.json, "Print a JSON array");
+  ports_cmd->callback([&] { rc = run_ports(ports); });
+
+  // ---- section: synthesis (issue #2) ---------------------------------------------------------
+  SynthOptions synth;
+  auto* synth_cmd = app.add_subcommand("synth", "Synthesize a wind field (Eqs. 10-12) as CSV");
+  synth_cmd->add_option("--preset", synth.preset, "A paper case: Table 1 site + Table 3 fit")
+      ->check(CLI::IsMember({"case1", "case2", "case3"}));
+  synth_cmd->add_option("--params", synth.params, "Olesen A,B,alpha,beta,gamma (Eq. 9)");
+  synth_cmd->add_option("--mean", synth.mean_ms, "Mean wind U at the sensor, m/s");
+  synth_cmd->add_option("--sigma", synth.sigma_ms, "Target sigma_u, m/s (the measured one)");
+  synth_cmd->add_option("--height", synth.height_m, "Sensor height z, m");
+  synth_cmd->add_option("--roughness", synth.roughness_m, "Roughness length z0, m");
+  synth_cmd->add_option("--points", synth.points, "Lateral points M")->capture_default_str();
+  synth_cmd->add_option("--samples", synth.samples, "Samples per point N (even)")
+      ->capture_default_str();
+  synth_cmd->add_option("--dt", synth.dt_s, "Time step, s")->capture_default_str();
+  synth_cmd->add_option("--seed", synth.seed, "Random seed")->capture_default_str();
+  synth_cmd->add_option("--lowcut", synth.lowcut_hz, "Step 3 cut-off, Hz (with --measured)");
+  synth_cmd->add_option("--measured", synth.measured, "CSV of the measured series (Step 3)");
+  synth_cmd->add_option("--column", synth.column, "Column of --measured (default: speed_ms)");
+  synth_cmd->add_option("--measured-dt", synth.measured_dt_s, "Step of --measured, s")
+      ->capture_default_str();
+  synth_cmd->add_option("--target-height", synth.target_height_m,
+                        "Scale to this height with the power law (Eq. 1), m");
+  synth_cmd->add_option("--spacing", synth.spacing_m, "Lateral point spacing, m")
+      ->capture_default_str();
+  synth_cmd->add_option("--out", synth.out, "Output CSV, or - for stdout")->required();
+  synth_cmd->callback([&] { rc = run_synth(synth); });
+
+  // ---- section: stream client (issue #5) -----------------------------------------------------
+  SubscribeOptions subscribe;
+  auto* subscribe_cmd = app.add_subcommand("subscribe", "Print frames of windlogd's live stream");
+  subscribe_cmd->add_option("url", subscribe.url, "ws://HOST:PORT/v1/stream")
+      ->capture_default_str();
+  subscribe_cmd->add_option("--grid", subscribe.grid, "grid NXxNY")->capture_default_str();
+  subscribe_cmd->add_option("--spacing", subscribe.spacing_m, "cell spacing DX[xDY] in m")
+      ->capture_default_str();
+  subscribe_cmd->add_option("--rate", subscribe.rate_hz, "frames per second")
+      ->capture_default_str();
+  subscribe_cmd->add_option("--height", subscribe.height_m, "target height in m (default: sensor)");
+  subscribe_cmd->add_option("--components", subscribe.components, "u, v or uv")
+      ->capture_default_str();
+  subscribe_cmd->add_option("--count", subscribe.count, "exit after N frames (0: never)");
+  subscribe_cmd->add_flag("--json", subscribe.json, "JSON lines instead of text");
+  subscribe_cmd->add_flag("--events", subscribe.events, "also receive fit events");
+  subscribe_cmd->add_option("--out", subscribe.out, "write the raw binary frames to FILE");
+  subscribe_cmd->add_option("--token", subscribe.token, "subscriber token");
+  subscribe_cmd->add_option("--timeout", subscribe.timeout_s, "seconds without a frame: fail")
+      ->capture_default_str();
+  subscribe_cmd->callback([&] { rc = run_subscribe(subscribe); });
+
   // ---- end of sections -----------------------------------------------------------------------
 
   try {

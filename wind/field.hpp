@@ -1,0 +1,92 @@
+#pragma once
+// A 2-D wind field as the paper builds it (Section 3.2): M lateral points, each an independent
+// N-sample series of longitudinal u (the fitted model, Eq. 10) and lateral v (Kaimal, Eq. 11),
+// with Step 3's low band shared by every point. Taylor sampling is in wind/taylor.hpp.
+//
+// Point p's series depend only on (seed, p): NormalGenerator::for_stream(seed, 2p) for u
+// and 2p+1 for v (wind/rng.hpp).
+// One FFTW c2r plan runs point by point, so each point's whole pipeline stays in cache.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "common/expected.hpp"
+#include "wind/models.hpp"
+#include "wind/synthesis.hpp"
+#include "wind/synthesis_error.hpp"
+
+namespace windlog::wind {
+
+struct FieldOptions {
+  std::size_t points = 16;
+  std::size_t samples = 1024;  // even, >= 2
+  double dt_s = 1.0;
+  double spacing_m = 1.0;  // lateral distance between neighbouring points
+  std::uint64_t seed = 1;
+  // u's model is scaled to this sigma (SynthesisOptions semantics: model scaling over
+  // sigma_band, before the low-cut fade). nullopt: the u model as given. v is never rescaled:
+  // Eq. 11 ties sigma_v to u* (sigma_v^2 = 2.37 u*^2).
+  std::optional<double> target_sigma_u_ms;
+  SigmaBand sigma_band{};
+  // Step 3 cut-off: u's model is faded out below it (kCosineHalfOctave crossover) and the
+  // low_band passed to generate() is added instead. v keeps its full model: the sensor measures
+  // only the longitudinal speed, so there is no measured v low band.
+  double lowcut_hz = 0.0;
+};
+
+// u includes the mean; v is the lateral fluctuation. Point-major: u[p * samples + k].
+struct Field {
+  std::size_t points = 0;
+  std::size_t samples = 0;
+  double dt_s = 1.0;
+  double spacing_m = 1.0;
+  double mean_speed_ms = 0.0;  // the mean added to u (the u model's U, or after height scaling)
+  std::vector<float> u, v;
+
+  float u_at(std::size_t point, std::size_t k) const { return u[point * samples + k]; }
+  float v_at(std::size_t point, std::size_t k) const { return v[point * samples + k]; }
+};
+
+// Reusable generator (plan and buffers made once) for a fixed (points, samples).
+// Thread-compatible.
+class FieldGenerator {
+ public:
+  static Expected<FieldGenerator, SynthesisError> create(std::size_t points, std::size_t samples);
+  ~FieldGenerator();
+  FieldGenerator(FieldGenerator&&) noexcept;
+  FieldGenerator& operator=(FieldGenerator&&) noexcept;
+  FieldGenerator(const FieldGenerator&) = delete;
+  FieldGenerator& operator=(const FieldGenerator&) = delete;
+
+  // Fills `out` (resized on first use, reused after). opt.points/samples must match create().
+  // low_band: empty, or exactly opt.samples zero-mean values at opt.dt_s (measured_low_band() of
+  // wind/lowband.hpp), added to u at every point. Fails on mismatched sizes, dt_s <= 0, an
+  // invalid model or sigma.
+  Expected<void, SynthesisError> generate(const SpectrumModel& u_model,
+                                          const SpectrumModel& v_model, const FieldOptions& opt,
+                                          std::span<const double> low_band, Field& out);
+
+ private:
+  struct Impl;
+  explicit FieldGenerator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// One-shot wrapper around FieldGenerator.
+Expected<Field, SynthesisError> synthesize_field(const SpectrumModel& u_model,
+                                                 const SpectrumModel& v_model,
+                                                 const FieldOptions& opt,
+                                                 std::span<const double> low_band = {});
+
+// The paper's grass-height scaling (Section 4.2, Eq. 1): every u sample (mean AND fluctuation)
+// and every v sample is multiplied by (target/sensor)^alpha, as is mean_speed_ms. Scaling the
+// whole instantaneous speed keeps the turbulence intensity I_u = sigma_u / U unchanged, which is
+// what a power-law profile with height-independent I_u implies. Heights must be > 0.
+void scale_field_to_height(Field& field, double sensor_height_m, double target_height_m,
+                           double alpha);
+
+}  // namespace windlog::wind

@@ -1,0 +1,227 @@
+#include "wind/fit.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+#include "wind/fit_covariance.hpp"
+#include "wind/fit_data.hpp"
+#include "wind/fit_model.hpp"
+#include "wind/fit_residuals.hpp"
+
+namespace windlog::wind {
+namespace {
+
+using fit_detail::IntegralResidual;
+using fit_detail::SpectrumResidual;
+using fit_detail::Transform;
+
+constexpr int kMinFitBins = 6;  // more points than the four parameters, with a margin
+// The multi-start grid in (alpha, gamma). It spans Kaimal's family (1, 1) up to the steep,
+// narrow peaks of the paper's Table 3 (alpha ~ 1.75, gamma ~ 2.1) and beyond; f_m and G_m start
+// at the observed peak. The same grid serves every window: no per-case guesses.
+constexpr std::array<std::array<double, 2>, 6> kStarts{
+    {{1.0, 1.0}, {1.0, 2.0}, {2.0, 1.0}, {2.0, 2.0}, {1.5, 3.0}, {3.0, 3.0}}};
+// How far (in ln f) the fitted peak may leave the observed band: a peak outside it is not
+// constrained by the data, so it is kept within a decade below and a factor 3 above.
+const double kPeakBelowBand = std::log(10.0), kPeakAboveBand = std::log(3.0);
+
+// RMS of the log10 residual over bins, weighted like the fit (1/sd^2): a single-ordinate bin
+// scatters by 0.56 dex and should not count as much as a bin that averages a hundred.
+double log_rms(const FitData& d, auto&& log10_model) {
+  double ss = 0, wsum = 0;
+  for (std::size_t j = 0; j < d.log_f.size(); ++j) {
+    const double e = log10_model(d.log_f[j]) - d.log10_G[j], w = 1.0 / (d.sd_dex[j] * d.sd_dex[j]);
+    ss += w * e * e;
+    wsum += w;
+  }
+  return std::sqrt(ss / wsum);
+}
+
+windlog::Unexpected<FitError> fail(FitErrorCode code, std::string message) {
+  return windlog::unexpected(FitError{code, std::move(message)});
+}
+
+std::string validate(const FitOptions& o) {
+  if (!(o.dt_s > 0) || !std::isfinite(o.dt_s)) return "dt must be > 0";
+  if (!(o.roughness_m > 0) || !std::isfinite(o.roughness_m)) return "roughness must be > 0";
+  if (!(o.height_m > o.roughness_m) || !std::isfinite(o.height_m))
+    return "height must be greater than the roughness length";
+  if (o.bins_per_decade < 1) return "bins per decade must be >= 1";
+  if (o.integral_residual && !(o.integral_sigma_dex > 0)) return "integral sigma must be > 0";
+  return {};
+}
+
+}  // namespace
+
+std::string_view fit_mode_name(FitMode mode) {
+  return mode == FitMode::kPaper ? "paper" : "free";
+}
+
+std::optional<FitMode> fit_mode_by_name(std::string_view name) {
+  if (name == "free") return FitMode::kFree;
+  if (name == "paper") return FitMode::kPaper;
+  return std::nullopt;
+}
+
+std::string_view fit_error_code_name(FitErrorCode code) {
+  switch (code) {
+    case FitErrorCode::kTooFewSamples:
+      return "too-few-samples";
+    case FitErrorCode::kNonPositiveMean:
+      return "non-positive-mean";
+    case FitErrorCode::kNonFinite:
+      return "non-finite";
+    case FitErrorCode::kSolverFailed:
+      return "solver-failed";
+    case FitErrorCode::kInvalidOptions:
+      return "invalid-options";
+    case FitErrorCode::kZeroVariance:
+      return "zero-variance";
+    case FitErrorCode::kSizeMismatch:
+      return "size-mismatch";
+  }
+  return "unknown";
+}
+
+OlesenFitter::OlesenFitter(std::size_t window_samples, FitOptions opt)
+    : opt_(opt), periodogram_(window_samples, opt.hann) {}
+
+windlog::Expected<FitResult, FitError> fit_series(std::span<const double> speed_ms,
+                                                  const FitOptions& opt) {
+  return OlesenFitter(speed_ms.size(), opt).fit(speed_ms);
+}
+
+windlog::Expected<FitResult, FitError> OlesenFitter::fit(std::span<const double> speed_ms) {
+  if (auto why = validate(opt_); !why.empty()) return fail(FitErrorCode::kInvalidOptions, why);
+  const std::size_t n = speed_ms.size();
+  if (n != periodogram_.size())
+    return fail(FitErrorCode::kSizeMismatch, "window has " + std::to_string(n) +
+                                                 " samples, fitter expects " +
+                                                 std::to_string(periodogram_.size()));
+  if (n < kMinFitSamples)
+    return fail(FitErrorCode::kTooFewSamples,
+                std::to_string(n) + " samples, need at least " + std::to_string(kMinFitSamples));
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(speed_ms[i]))
+      return fail(FitErrorCode::kNonFinite, "sample " + std::to_string(i) + " is not finite");
+
+  FitResult res;
+  res.mode = opt_.mode;
+  res.stats = window_stats(speed_ms, opt_.height_m, opt_.roughness_m, opt_.detrend);
+  const double U = res.stats.mean_speed_ms, ustar = res.stats.ustar_ms;
+  if (!(U > 0))
+    return fail(FitErrorCode::kNonPositiveMean,
+                "mean speed " + std::to_string(U) + " m/s: f = n z / U needs U > 0");
+  if (!(res.stats.sigma_ms > 0))
+    return fail(FitErrorCode::kZeroVariance, "the detrended series is constant");
+
+  const std::vector<double> u = remove_trend(speed_ms, opt_.detrend);
+  const SpectrumEstimate est = periodogram_.compute(u, opt_.dt_s);
+  res.binned = log_bin(est, opt_.bins_per_decade);
+  const FitData data = make_fit_data(normalise(res.binned, opt_.height_m, U, ustar), res.binned,
+                                     opt_.correct_log_bias);
+  if (data.log_f.size() < static_cast<std::size_t>(kMinFitBins))
+    return fail(FitErrorCode::kTooFewSamples, std::to_string(data.log_f.size()) +
+                                                  " usable log bins, need at least " +
+                                                  std::to_string(kMinFitBins));
+
+  // Parseval: the measured variance is exactly the periodogram sum (for Hann, in expectation).
+  double variance = 0;
+  for (double s : est.psd) variance += s * est.df_hz;
+  res.variance_ratio_measured = variance / (ustar * ustar);
+  const double log_f_lo = std::log(est.freq_hz.front() * opt_.height_m / U);
+  const double log_f_hi = std::log(est.freq_hz.back() * opt_.height_m / U);
+
+  const ObservedPeak observed = observed_peak(data);
+  const bool paper = opt_.mode == FitMode::kPaper;
+  Transform tr;
+  tr.log_fm = {data.log_f.front() - kPeakBelowBand, data.log_f.back() + kPeakAboveBand};
+  const std::array<double, 2> peak_start =
+      tr.peak_internal(observed.log_f, observed.log10_G * std::numbers::ln10);
+  std::array<double, 2> peak = peak_start, shape{};
+
+  ceres::Problem problem;
+  auto* spectrum = new SpectrumResidual;
+  spectrum->tr = tr;
+  spectrum->log_f = data.log_f;
+  spectrum->log10_G = data.log10_G;
+  for (double sd : data.sd_dex) spectrum->inv_sd.push_back(1.0 / sd);
+  const int m = static_cast<int>(data.log_f.size());
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<SpectrumResidual, ceres::DYNAMIC, 2, 2>(spectrum, m), nullptr,
+      peak.data(), shape.data());
+  IntegralResidual* integral = nullptr;
+  if (opt_.integral_residual) {
+    integral = new IntegralResidual{tr, log_f_lo, log_f_hi, std::log10(res.variance_ratio_measured),
+                                    1.0 / opt_.integral_sigma_dex};
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<IntegralResidual, 1, 2, 2>(integral),
+                             nullptr, peak.data(), shape.data());
+  }
+  if (paper) problem.SetParameterBlockConstant(peak.data());
+
+  ceres::Solver::Options sopt;
+  sopt.linear_solver_type = ceres::DENSE_QR;
+  sopt.minimizer_type = ceres::TRUST_REGION;
+  sopt.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  sopt.max_num_iterations = 100;
+  // A relative cost change of 1e-8 is far below anything the data can distinguish.
+  sopt.function_tolerance = 1e-8;
+  sopt.gradient_tolerance = 1e-12;
+  sopt.parameter_tolerance = 1e-8;
+  sopt.logging_type = ceres::SILENT;
+  sopt.minimizer_progress_to_stdout = false;
+  sopt.num_threads = 1;
+
+  // Multi-start: every start is run to convergence and the lowest final cost wins. On 180
+  // synthetic Table 3 windows this 6-start grid found the same minimum (to 1e-2 in cost) as a
+  // 49-start grid with restarts in 179 cases. Screening the starts with a few iterations and
+  // polishing only the leaders missed the best basin in a quarter of them, and was dropped.
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::array<double, 4> best{};
+  ceres::Solver::Summary summary;
+  for (const auto& start : kStarts) {
+    peak = peak_start;
+    shape = tr.shape_internal(start[0], start[1]);
+    ceres::Solve(sopt, &problem, &summary);
+    ++res.starts;
+    if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) continue;
+    if (summary.final_cost < best_cost) {
+      best_cost = summary.final_cost;
+      best = {peak[0], peak[1], shape[0], shape[1]};
+      res.converged = summary.termination_type == ceres::CONVERGENCE;
+      res.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    }
+  }
+  if (!std::isfinite(best_cost))
+    return fail(FitErrorCode::kSolverFailed, "Ceres failed from every start");
+  res.cost = best_cost;
+  peak = {best[0], best[1]};
+  shape = {best[2], best[3]};
+
+  const std::array<double, 4> th = tr.theta(peak.data(), shape.data());
+  const auto o = fit_model::to_olesen(th[0], th[1], th[2], th[3]);
+  res.params = {o.A, o.B, o.alpha, o.beta, o.gamma};
+  const Peak model_peak = olesen_peak(res.params);
+  res.fm = model_peak.f;
+  res.Gm = model_peak.value;
+  res.variance_ratio_exact = olesen_variance_ratio_exact(res.params);
+  res.variance_ratio_inband =
+      fit_model::band_variance_ratio(th[0], th[1], th[2], th[3], log_f_lo, log_f_hi);
+  res.logrms_fit = log_rms(data, [&](double lf) {
+    return fit_model::log_model(th[0], th[1], th[2], th[3], lf) / std::numbers::ln10;
+  });
+  res.logrms_kaimal =
+      log_rms(data, [](double lf) { return std::log10(kaimal_u_normalised(std::exp(lf))); });
+
+  res.std_error = fit_detail::fit_standard_errors(*spectrum, integral, th, paper, best_cost);
+  return res;
+}
+
+}  // namespace windlog::wind

@@ -1,0 +1,164 @@
+#include "wind/rng.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace windlog::wind {
+namespace {
+
+constexpr std::size_t kMomentSamples = 1 << 21;
+// Standard errors of the sample moments for N draws are sqrt(1/N), sqrt(2/N) and sqrt(24/N) for
+// mean, variance and kurtosis; 5 of them bound a fixed-seed check with no flakiness.
+constexpr double kSigmas = 5.0;
+// Kolmogorov-Smirnov critical value at alpha = 0.001 is 1.95 / sqrt(N).
+constexpr double kKsCoefficient = 1.95;
+
+double normal_cdf(double x) {
+  return 0.5 * std::erfc(-x / std::sqrt(2.0));
+}
+
+void expect_standard_normal(std::vector<double> x) {
+  const auto n = static_cast<double>(x.size());
+  double m1 = 0, m2 = 0, m4 = 0;
+  for (double v : x) m1 += v;
+  m1 /= n;
+  for (double v : x) {
+    const double d = (v - m1) * (v - m1);
+    m2 += d;
+    m4 += d * d;
+  }
+  m2 /= n;
+  m4 /= n;
+  EXPECT_LT(std::fabs(m1), kSigmas * std::sqrt(1.0 / n));
+  EXPECT_LT(std::fabs(m2 - 1.0), kSigmas * std::sqrt(2.0 / n));
+  EXPECT_LT(std::fabs(m4 / (m2 * m2) - 3.0), kSigmas * std::sqrt(24.0 / n));
+  std::sort(x.begin(), x.end());
+  double d_max = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double f = normal_cdf(x[i]);
+    d_max = std::max({d_max, f - static_cast<double>(i) / n, static_cast<double>(i + 1) / n - f});
+  }
+  EXPECT_LT(d_max, kKsCoefficient / std::sqrt(n));
+  // The tail beyond the Ziggurat's base strip (R = 3.654) must be populated at the right rate.
+  const auto tail = std::count_if(x.begin(), x.end(), [](double v) { return std::fabs(v) > 3.7; });
+  const double expected_tail = n * 2.0 * (1.0 - normal_cdf(3.7));
+  EXPECT_NEAR(static_cast<double>(tail), expected_tail, kSigmas * std::sqrt(expected_tail));
+}
+
+TEST(Splitmix64, MatchesTheReferenceSequenceFromZero) {
+  // Vigna's splitmix64.c from state 0.
+  std::uint64_t state = 0;
+  EXPECT_EQ(splitmix64(state), 0xe220a8397b1dcdafULL);
+  EXPECT_EQ(splitmix64(state), 0x6e789e6aa1b965f4ULL);
+  EXPECT_EQ(splitmix64(state), 0x06c45d188009454fULL);
+}
+
+TEST(Rng, SameSeedSameStreamDifferentSeedDifferentStream) {
+  Rng a(42), b(42), c(43);
+  int differ = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const std::uint64_t x = a.next_u64();
+    EXPECT_EQ(x, b.next_u64());
+    differ += x != c.next_u64();
+  }
+  EXPECT_EQ(differ, 1000);
+  Rng s0 = Rng::for_stream(7, 0), s1 = Rng::for_stream(7, 1);
+  EXPECT_NE(s0.next_u64(), s1.next_u64());
+}
+
+TEST(Rng, UniformsStayInTheirIntervals) {
+  Rng r(3);
+  for (int i = 0; i < 100000; ++i) {
+    const double u = r.uniform01();
+    EXPECT_GE(u, 0.0);
+    EXPECT_LT(u, 1.0);
+    const double o = r.uniform_open01();
+    EXPECT_GT(o, 0.0);
+    EXPECT_LT(o, 1.0);
+  }
+}
+
+TEST(Rng, ScalarNormalsAreStandardNormal) {
+  Rng r(11);
+  std::vector<double> x(kMomentSamples);
+  r.fill_normal(x);
+  expect_standard_normal(std::move(x));
+}
+
+TEST(NormalGenerator, BulkNormalsAreStandardNormal) {
+  NormalGenerator g(12);
+  std::vector<double> x(kMomentSamples);
+  g.fill(x);
+  expect_standard_normal(std::move(x));
+}
+
+TEST(NormalGenerator, SimdPathIsBitIdenticalToPortablePath) {
+  NormalGenerator fast(5), portable(5, NormalGenerator::Path::kPortable);
+  std::vector<double> a(100000), b(100000);
+  fast.fill(a);
+  portable.fill(b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(NormalGenerator, OutputDoesNotDependOnHowFillIsChunked) {
+  NormalGenerator whole(9), pieces(9);
+  std::vector<double> a(5000), b(5000);
+  whole.fill(a);
+  const std::size_t chunks[] = {1, 7, 255, 256, 257, 1000, 3224};
+  std::size_t at = 0;
+  for (std::size_t c : chunks) {
+    pieces.fill(std::span<double>(b).subspan(at, c));
+    at += c;
+  }
+  ASSERT_EQ(at, b.size());
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(whole.next(), pieces.next());
+}
+
+TEST(NormalGenerator, StreamsAndSeedsDiffer) {
+  auto a = NormalGenerator::for_stream(1, 0), b = NormalGenerator::for_stream(1, 1);
+  auto c = NormalGenerator::for_stream(2, 0), a2 = NormalGenerator::for_stream(1, 0);
+  std::vector<double> xa(256), xb(256), xc(256), xa2(256);
+  a.fill(xa);
+  b.fill(xb);
+  c.fill(xc);
+  a2.fill(xa2);
+  EXPECT_EQ(xa, xa2);
+  EXPECT_NE(xa, xb);
+  EXPECT_NE(xa, xc);
+  // Neighbouring streams must also be uncorrelated, not just different.
+  double sab = 0;
+  NormalGenerator p = NormalGenerator::for_stream(1, 10), q = NormalGenerator::for_stream(1, 11);
+  constexpr int kN = 200000;
+  for (int i = 0; i < kN; ++i) sab += p.next() * q.next();
+  EXPECT_LT(std::fabs(sab / kN), kSigmas / std::sqrt(static_cast<double>(kN)));
+}
+
+}  // namespace
+}  // namespace windlog::wind
+
+namespace windlog::wind {
+namespace {
+
+TEST(NormalGenerator, ScaledPairFillEqualsFillThenScale) {
+  std::vector<double> scale(2600);
+  for (std::size_t k = 0; k < scale.size(); ++k) scale[k] = 0.5 + 0.001 * static_cast<double>(k);
+  NormalGenerator plain(21), scaled(21);
+  // Three values first, so the scaled call starts mid-block and its internal chunks split
+  // (re, im) pairs (253 buffered values, then whole blocks, then a tail).
+  std::vector<double> head_a(3), head_b(3), a(5196), b(5196);
+  plain.fill(head_a);
+  scaled.fill(head_b);
+  plain.fill(a);
+  for (std::size_t j = 0; j < a.size(); ++j) a[j] *= scale[j / 2];
+  scaled.fill_scaled_pairs(b, scale);
+  EXPECT_EQ(head_a, head_b);
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace windlog::wind

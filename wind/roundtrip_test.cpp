@@ -1,0 +1,126 @@
+// Round trip (issue #2): synthesize with wind/synthesis.hpp from each Table 3 case, fit, and
+// compare the fitted spectrum with the one the data were drawn from.
+//
+// What is compared. The synthesizer scales the MODEL (u*) so that its discrete in-band variance
+// equals the case's measured sigma_u^2 (Section 3.1; SigmaScaling::kModel), and draws Gaussian
+// Fourier coefficients, so the expected periodogram of every realisation is exactly the scaled
+// model's S(n_k). That scaled S(n) is the TRUE spectrum. The fit reports nS/u*^2 with u* from
+// Eq. 2 of the window's U, z, z0; turned back into S(n) = u*^2 G(f) / n it is compared with the
+// true S(n) in log10 at the window's Fourier frequencies n_k = k / (N dt), k = 1 .. N/2: the
+// whole band [1/1024, 0.5] Hz at the resolution the data have. Kaimal-Simiu (Eq. 8, same U, z,
+// u*) is compared the same way.
+//
+// A second, harsher view weights each decade equally (200 log-spaced points over the band).
+// There the first decade, which only ~10 periodogram ordinates constrain, dominates, and the
+// median is ~0.1-0.15 dex for any estimator of a 4-parameter shape from 1024 samples; it is checked
+// against a looser bound so that a regression at low frequency still fails the test.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "wind/fit.hpp"
+#include "wind/paper_cases.hpp"
+#include "wind/profile.hpp"
+#include "wind/synthesis.hpp"
+
+namespace windlog::wind {
+namespace {
+
+constexpr std::size_t kSamples = 1024;
+constexpr double kDt = 1.0;
+constexpr int kSeeds = 20;
+constexpr std::uint64_t kFirstSeed = 1001;
+constexpr double kMedianLogRmsDex = 0.05;         // the issue's bound, Fourier-frequency grid
+constexpr double kMedianLogGridLogRmsDex = 0.25;  // decade-weighted grid (see above)
+constexpr int kLogGridPoints = 200;
+// Against the DATA the fit beats Kaimal on every seed: Kaimal (alpha = gamma = 1, beta = 5/3) is a
+// member of the fitted family, so a fit that finds its minimum cannot do worse (logrms is the
+// fit's own weighted misfit). Against the TRUTH it is a statistical statement: for Case 3
+// Kaimal-Simiu happens to lie within 0.08 dex of Table 3's shape on the Fourier grid, which an
+// unlucky 1024-sample realisation can exceed, so one seed in twenty may lose there.
+constexpr int kMinSeedsCloserThanKaimal = kSeeds - 1;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// RMS of log10(a.psd / b.psd) over the Fourier frequencies, or over a log-spaced grid.
+double log_rms_fourier(const SpectrumModel& a, const SpectrumModel& b) {
+  const double df = 1.0 / (kSamples * kDt);
+  double ss = 0;
+  for (std::size_t k = 1; k <= kSamples / 2; ++k) {
+    const double e = std::log10(a.psd(k * df) / b.psd(k * df));
+    ss += e * e;
+  }
+  return std::sqrt(ss / (kSamples / 2));
+}
+double log_rms_log_grid(const SpectrumModel& a, const SpectrumModel& b) {
+  const double lo = std::log10(1.0 / (kSamples * kDt)), hi = std::log10(0.5 / kDt);
+  double ss = 0;
+  for (int i = 0; i < kLogGridPoints; ++i) {
+    const double n = std::pow(10.0, lo + (hi - lo) * i / (kLogGridPoints - 1));
+    const double e = std::log10(a.psd(n) / b.psd(n));
+    ss += e * e;
+  }
+  return std::sqrt(ss / kLogGridPoints);
+}
+
+class RoundTrip : public ::testing::TestWithParam<int> {};
+
+TEST_P(RoundTrip, FitRecoversTheSynthesisSpectrumAndBeatsKaimal) {
+  const PaperCase& c = paper_cases()[static_cast<std::size_t>(GetParam())];
+  const SpectrumModel table3{ModelKind::kOlesen, c.olesen, c.height_m, c.mean_speed_ms,
+                             friction_velocity(c.mean_speed_ms, c.height_m, c.roughness_m)};
+  const auto truth = scale_model_to_sigma(table3, c.sigma_ms, SigmaBand{}, kSamples, kDt);
+  ASSERT_TRUE(truth.has_value()) << truth.error().message;
+
+  SynthesisOptions so;
+  so.samples = kSamples;
+  so.dt_s = kDt;
+  so.target_sigma_ms = c.sigma_ms;
+  so.mean_ms = c.mean_speed_ms;
+  FitOptions fo;
+  fo.height_m = c.height_m;
+  fo.roughness_m = c.roughness_m;
+  fo.dt_s = kDt;
+
+  Synthesizer synth(kSamples);
+  OlesenFitter fitter(kSamples, fo);
+  std::vector<double> series(kSamples), fit_err, log_grid_err;
+  int beats_kaimal = 0;
+  for (int s = 0; s < kSeeds; ++s) {
+    so.seed = kFirstSeed + static_cast<std::uint64_t>(s);
+    ASSERT_TRUE(synth.synthesize(table3, so, series).has_value());
+    const auto r = fitter.fit(series);
+    ASSERT_TRUE(r.has_value()) << c.name << " seed " << so.seed << ": " << r.error().message;
+    const double U = r->stats.mean_speed_ms, ustar = r->stats.ustar_ms;
+    const SpectrumModel fitted{ModelKind::kOlesen, r->params, c.height_m, U, ustar};
+    const SpectrumModel kaimal{ModelKind::kKaimalU, {}, c.height_m, U, ustar};
+    const double e_fit = log_rms_fourier(fitted, *truth);
+    const double e_kaimal = log_rms_fourier(kaimal, *truth);
+    if (e_fit < e_kaimal) ++beats_kaimal;
+    EXPECT_LT(r->logrms_fit, r->logrms_kaimal) << c.name << " seed " << so.seed;
+    fit_err.push_back(e_fit);
+    log_grid_err.push_back(log_rms_log_grid(fitted, *truth));
+  }
+  const double med = median(fit_err), med_grid = median(log_grid_err);
+  std::printf("%s: median log-RMS vs truth %.4f dex (Fourier grid), %.4f dex (log grid)\n",
+              std::string(c.name).c_str(), med, med_grid);
+  EXPECT_LE(med, kMedianLogRmsDex) << c.name;
+  EXPECT_GE(beats_kaimal, kMinSeedsCloserThanKaimal) << c.name;
+  EXPECT_LE(med_grid, kMedianLogGridLogRmsDex) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table3Cases, RoundTrip, ::testing::Values(0, 1, 2),
+                         [](const auto& param_info) {
+                           return "case" + std::to_string(param_info.param + 1);
+                         });
+
+}  // namespace
+}  // namespace windlog::wind
