@@ -1,0 +1,80 @@
+// windlog fits: the stored Table 3 fits of a session, in window order.
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "cli/commands.hpp"
+#include "cli/store_cli.hpp"
+#include "schema/utc_time.hpp"
+
+namespace windlog::cli {
+namespace {
+
+nlohmann::json params_json(const store::OlesenValues& p) {
+  return {{"A", json_number(p.a)},
+          {"B", json_number(p.b)},
+          {"alpha", json_number(p.alpha)},
+          {"beta", json_number(p.beta)},
+          {"gamma", json_number(p.gamma)}};
+}
+
+nlohmann::json fit_json(const store::FitRow& f) {
+  return {{"id", f.id},
+          {"window_start_ms", f.window_start_ms},
+          {"window_end_ms", f.window_end_ms},
+          {"window_end_utc", store::format_utc_ms(f.window_end_ms)},
+          {"created_ms", f.created_ms},
+          {"stats",
+           {{"count", f.sample_count},
+            {"mean_speed_ms", json_number(f.mean_speed_ms)},
+            {"max_speed_ms", json_number(f.max_speed_ms)},
+            {"sigma_ms", json_number(f.sigma_ms)},
+            {"ustar_ms", json_number(f.ustar_ms)},
+            {"turbulence_intensity", json_number(f.turbulence_intensity)}}},
+          {"params", params_json(f.params)},
+          {"std_error", params_json(f.std_error)},
+          {"cost", json_number(f.cost)},
+          {"logrms_fit", json_number(f.logrms_fit)},
+          {"logrms_kaimal", json_number(f.logrms_kaimal)},
+          {"fm", json_number(f.fm)},
+          {"gm", json_number(f.gm)},
+          {"variance_ratio_exact", json_number(f.variance_ratio_exact)},
+          {"iterations", f.iterations},
+          {"converged", f.converged},
+          {"mode", f.mode}};
+}
+
+}  // namespace
+
+int run_fits(const FitsOptions& opt) {
+  auto db = open_for_reading("fits", opt.db);
+  if (!db) return kExitFailure;
+  if (!load_session("fits", *db, opt.session)) return kExitFailure;
+  auto fits = db->list_fits(opt.session);
+  if (!fits) return report_store_error("fits", fits.error());
+
+  if (opt.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& f : *fits) out.push_back(fit_json(f));
+    print_json(out);
+    return kExitOk;
+  }
+  fmt::print(
+      "{:>5}  {:<24}  {:>5}  {:>6}  {:>10}  {:>10}  {:>5}  {:>5}  {:>5}  {:>8}  {:>6}  "
+      "{:>6}  {:>4}  {}\n",
+      "id", "window_end_utc", "n", "U_ms", "A", "B", "alpha", "beta", "gamma", "cost", "rmsfit",
+      "rmskai", "conv", "mode");
+  for (const auto& f : *fits) {
+    fmt::print(
+        "{:>5}  {:<24}  {:>5}  {:>6}  {:>10}  {:>10}  {:>5}  {:>5}  {:>5}  {:>8}  {:>6}  "
+        "{:>6}  {:>4}  {}\n",
+        f.id, store::format_utc_ms(f.window_end_ms), f.sample_count,
+        format_fixed(f.mean_speed_ms, 2), format_fixed(f.params.a, 0), format_fixed(f.params.b, 0),
+        format_fixed(f.params.alpha, 2), format_fixed(f.params.beta, 2),
+        format_fixed(f.params.gamma, 2), format_fixed(f.cost, 3), format_fixed(f.logrms_fit, 3),
+        format_fixed(f.logrms_kaimal, 3), f.converged ? "yes" : "no", f.mode);
+  }
+  return kExitOk;
+}
+
+}  // namespace windlog::cli

@@ -1,0 +1,121 @@
+// windlog import: a CSV series (schema/sample_csv.hpp) as a new session, in one transaction:
+// a bad row stops the import with its line number and rolls back everything.
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "cli/store_cli.hpp"
+#include "schema/bulk_import.hpp"
+#include "schema/sample_csv.hpp"
+#include "schema/utc_time.hpp"
+
+namespace windlog::cli {
+namespace {
+
+// A one-line bar on stderr, redrawn when the whole percentage changes; silent off a TTY.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::uint64_t total_bytes)
+      : total_(total_bytes), enabled_(total_bytes > 0 && isatty(STDERR_FILENO) == 1) {}
+  void update(std::uint64_t bytes) {
+    if (!enabled_) return;
+    const int percent = static_cast<int>(bytes * 100 / total_);
+    if (percent == shown_) return;
+    shown_ = percent;
+    const int filled = percent * kWidth / 100;
+    std::fprintf(stderr, "\rimport [%.*s%*s] %3d%%", filled, kBar, kWidth - filled, "", percent);
+  }
+  void finish() {
+    if (enabled_ && shown_ >= 0) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  static constexpr int kWidth = 40;
+  static constexpr const char* kBar = "########################################";
+  std::uint64_t total_;
+  bool enabled_;
+  int shown_ = -1;
+};
+
+std::string json_escape_path(const std::string& file) {
+  return nlohmann::json(file).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+}  // namespace
+
+int run_import(const ImportOptions& opt) {
+  store::CsvReadOptions csv;
+  csv.dt_s = opt.dt_s;
+  if (opt.start.empty()) {
+    using namespace std::chrono;
+    csv.start_ms = duration_cast<seconds>(system_clock::now().time_since_epoch()).count() * 1000;
+  } else if (auto t = store::parse_time_ms(opt.start)) {
+    csv.start_ms = *t;
+  } else {
+    std::fprintf(stderr, "windlog import: --start '%s' is neither epoch ms nor ISO-8601 UTC\n",
+                 opt.start.c_str());
+    return kExitUsage;
+  }
+
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(opt.file.c_str(), "rb"),
+                                                       &std::fclose);
+  if (!file) {
+    std::perror(("windlog import: " + opt.file).c_str());
+    return kExitFailure;
+  }
+  struct stat st {};
+  const std::uint64_t size =
+      fstat(fileno(file.get()), &st) == 0 ? static_cast<std::uint64_t>(st.st_size) : 0;
+
+  auto db = store::Store::open(opt.db);
+  if (!db) return report_store_error("import", db.error());
+  store::SessionInfo info;
+  info.started_ms = csv.start_ms;
+  info.site = opt.site;
+  info.height_m = opt.height_m;
+  info.roughness_m = opt.roughness_m;
+  info.terrain = opt.terrain;
+  info.notes = "imported from " + opt.file;
+  auto import = db->begin_import(info);
+  if (!import) return report_store_error("import", import.error());
+
+  ProgressBar bar(size);
+  auto read = store::read_sample_csv(
+      file.get(), csv,
+      [&](const store::SampleRow& row) -> std::optional<std::string> {
+        auto r = import->append(row);
+        if (!r) return r.error().message;
+        return std::nullopt;
+      },
+      [&](std::uint64_t bytes) { bar.update(bytes); });
+  bar.finish();
+  if (!read) {
+    // The BulkImport's destructor rolls the transaction back: nothing of the file is kept.
+    std::fprintf(stderr, "windlog import: %s: %s; nothing imported\n", opt.file.c_str(),
+                 read.error().describe().c_str());
+    return kExitUsage;
+  }
+  auto session =
+      import->commit(fmt::format(R"({{"file":{},"rows":{}}})", json_escape_path(opt.file), *read));
+  if (!session) return report_store_error("import", session.error());
+
+  if (opt.json) {
+    print_json({{"session", session->id},
+                {"samples", session->sample_count},
+                {"started_ms", session->info.started_ms},
+                {"ended_ms", session->ended_ms.value_or(session->info.started_ms)}});
+  } else {
+    std::printf("imported %lld samples into session %lld (%s .. %s)\n",
+                static_cast<long long>(session->sample_count), static_cast<long long>(session->id),
+                store::format_utc_ms(session->info.started_ms).c_str(),
+                store::format_utc_ms(session->ended_ms.value_or(session->info.started_ms)).c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace windlog::cli
