@@ -1,1 +1,16 @@
-# Owned by its module; see the README for the layout.
+# systemd and udev integration (issue #5): the unit, the udev rule and the example config.
+# The unit in the source tree names /usr/sbin and /etc (distribution layout); the installed copy
+# names the actual install paths.
+set(windlogd_conf ${CMAKE_INSTALL_FULL_SYSCONFDIR}/windlogd/windlogd.conf)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/windlogd.service unit_text)
+string(REPLACE "/usr/sbin/windlogd" "${CMAKE_INSTALL_FULL_SBINDIR}/windlogd" unit_text "${unit_text}")
+string(REPLACE "/etc/windlogd/windlogd.conf" "${windlogd_conf}" unit_text "${unit_text}")
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/windlogd.service CONTENT "${unit_text}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/windlogd.service)
+
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/windlogd.service
+  DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/systemd/system)
+install(FILES 60-windlogd.rules DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/udev/rules.d)
+install(FILES windlogd.conf DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/windlogd)
+install(FILES windlogd.conf DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME windlogd.conf.example)

@@ -1,0 +1,273 @@
+// windlog subscribe: a protocol v1 client of windlogd's /v1/stream (docs/protocol.md). Prints a
+// summary line per frame and optionally appends the raw frames to a file. The only CLI file that
+// includes Beast.
+#include <utility>  // before Asio (GCC 12, C++20)
+
+#include <sys/socket.h>
+
+#include <atomic>
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "daemon/protocol/frame.hpp"
+
+namespace windlog::cli {
+
+namespace {
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+using tcp = boost::asio::ip::tcp;
+using nlohmann::json;
+
+struct Url {
+  std::string host, port, target;
+};
+
+std::optional<Url> parse_ws_url(const std::string& url) {
+  constexpr std::string_view kScheme = "ws://";
+  if (url.rfind(kScheme, 0) != 0) return std::nullopt;
+  const std::string rest = url.substr(kScheme.size());
+  const auto slash = rest.find('/');
+  const std::string authority = rest.substr(0, slash);
+  Url u;
+  u.target = slash == std::string::npos ? "/v1/stream" : rest.substr(slash);
+  if (!authority.empty() && authority.front() == '[') {
+    const auto close = authority.find(']');
+    if (close == std::string::npos) return std::nullopt;
+    u.host = authority.substr(1, close - 1);
+    u.port = close + 2 <= authority.size() ? authority.substr(close + 2) : "80";
+  } else {
+    const auto colon = authority.rfind(':');
+    u.host = authority.substr(0, colon);
+    u.port = colon == std::string::npos ? "80" : authority.substr(colon + 1);
+  }
+  if (u.host.empty() || u.port.empty()) return std::nullopt;
+  return u;
+}
+
+// "16x16" -> {16, 16}; "0.5" -> {0.5, 0.5}.
+template <class T>
+std::optional<std::pair<T, T>> parse_pair(const std::string& text) {
+  const auto x = text.find('x');
+  try {
+    std::size_t used = 0;
+    const std::string a = text.substr(0, x);
+    const std::string b = x == std::string::npos ? a : text.substr(x + 1);
+    T first, second;
+    if constexpr (std::is_integral_v<T>) {
+      first = static_cast<T>(std::stol(a, &used));
+      if (used != a.size()) return std::nullopt;
+      second = static_cast<T>(std::stol(b, &used));
+    } else {
+      first = std::stod(a, &used);
+      if (used != a.size()) return std::nullopt;
+      second = std::stod(b, &used);
+    }
+    if (used != b.size()) return std::nullopt;
+    return std::pair{first, second};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// Closes the socket if no frame arrives for timeout_s, so a blocking read returns.
+class Deadline {
+ public:
+  Deadline(int fd, double timeout_s)
+      : fd_(fd),
+        timeout_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(timeout_s))) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Deadline() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void reset() {
+    std::lock_guard lock(mutex_);
+    due_ = std::chrono::steady_clock::now() + timeout_;
+  }
+  bool fired() const { return fired_; }
+
+ private:
+  void run() {
+    std::unique_lock lock(mutex_);
+    due_ = std::chrono::steady_clock::now() + timeout_;
+    while (!done_) {
+      if (cv_.wait_until(lock, due_, [&] { return done_; })) return;
+      if (std::chrono::steady_clock::now() >= due_) {
+        fired_ = true;
+        ::shutdown(fd_, SHUT_RDWR);
+        return;
+      }
+    }
+  }
+  int fd_;
+  std::chrono::steady_clock::duration timeout_;
+  std::chrono::steady_clock::time_point due_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::atomic<bool> fired_{false};
+  std::thread thread_;
+};
+
+struct Summary {
+  double mean = 0, max = 0;
+};
+
+Summary summarise(const std::vector<float>& values) {
+  Summary s;
+  if (values.empty()) return s;
+  double sum = 0;
+  s.max = values.front();
+  for (float x : values) {
+    sum += static_cast<double>(x);
+    s.max = std::max(s.max, static_cast<double>(x));
+  }
+  s.mean = sum / static_cast<double>(values.size());
+  return s;
+}
+
+std::int64_t unix_time_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+int run_subscribe(const SubscribeOptions& opt) {
+  const auto url = parse_ws_url(opt.url);
+  if (!url) {
+    std::cerr << "windlog subscribe: URL must look like ws://HOST:PORT/v1/stream\n";
+    return kExitUsage;
+  }
+  const auto grid = parse_pair<int>(opt.grid);
+  const auto spacing = parse_pair<double>(opt.spacing_m);
+  if (!grid || !spacing) {
+    std::cerr << "windlog subscribe: --grid is NXxNY (e.g. 16x16), --spacing DX[xDY] in m\n";
+    return kExitUsage;
+  }
+  json sub{{"type", "subscribe"},
+           {"grid",
+            {{"nx", grid->first},
+             {"ny", grid->second},
+             {"dx_m", spacing->first},
+             {"dy_m", spacing->second}}},
+           {"rate_hz", opt.rate_hz}};
+  if (opt.height_m) sub["height_m"] = *opt.height_m;
+  if (!opt.components.empty()) {
+    json comps = json::array();
+    for (char c : opt.components) {
+      if (c == 'u' || c == 'v') comps.push_back(std::string(1, c));
+    }
+    sub["components"] = comps;
+  }
+  if (opt.events) sub["channels"] = json::array({"fits"});
+  if (!opt.token.empty()) sub["token"] = opt.token;
+
+  std::ofstream out;
+  if (!opt.out.empty()) {
+    out.open(opt.out, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      std::cerr << "windlog subscribe: cannot write " << opt.out << "\n";
+      return kExitFailure;
+    }
+  }
+
+  try {
+    boost::asio::io_context io;
+    tcp::resolver resolver(io);
+    websocket::stream<tcp::socket> ws(io);
+    const auto endpoints = resolver.resolve(url->host, url->port);
+    boost::asio::connect(ws.next_layer(), endpoints);
+    Deadline deadline(ws.next_layer().native_handle(), opt.timeout_s);
+    ws.read_message_max(64 * 1024 * 1024);
+    ws.handshake(url->host + ":" + url->port, url->target);
+    ws.text(true);
+    ws.write(boost::asio::buffer(sub.dump()));
+
+    long frames = 0;
+    beast::flat_buffer buffer;
+    while (opt.count <= 0 || frames < opt.count) {
+      buffer.clear();
+      ws.read(buffer);
+      if (ws.got_text()) {
+        const std::string text = beast::buffers_to_string(buffer.data());
+        const json msg = json::parse(text, nullptr, false);
+        if (!msg.is_discarded() && msg.value("type", "") == "error") {
+          std::cerr << "windlog subscribe: server error: " << text << "\n";
+          return kExitFailure;
+        }
+        if (opt.json) {
+          std::cout << text << "\n";
+        } else {
+          std::cerr << "# " << text << "\n";
+        }
+        continue;
+      }
+      const auto* data = static_cast<const std::byte*>(buffer.data().data());
+      const std::span<const std::byte> bytes(data, buffer.size());
+      auto frame = daemon::protocol::decode_frame(bytes);
+      if (!frame) {
+        std::cerr << "windlog subscribe: bad frame: " << frame.error().message << "\n";
+        return kExitFailure;
+      }
+      deadline.reset();
+      ++frames;
+      if (out)
+        out.write(reinterpret_cast<const char*>(bytes.data()),
+                  static_cast<std::streamsize>(bytes.size()));
+      const auto& h = frame->header;
+      const Summary u = summarise(frame->u), v = summarise(frame->v);
+      const double latency_ms = static_cast<double>(unix_time_us() - h.server_time_us) / 1e3;
+      if (opt.json) {
+        std::cout << json{{"type", "frame_summary"},
+                          {"seq", h.seq},
+                          {"t", h.field_time_s},
+                          {"nx", h.nx},
+                          {"ny", h.ny},
+                          {"mean_speed_ms", h.mean_speed_ms},
+                          {"u_mean", u.mean},
+                          {"u_max", u.max},
+                          {"v_mean", v.mean},
+                          {"v_max", v.max},
+                          {"flags", h.flags},
+                          {"latency_ms", latency_ms}}
+                         .dump()
+                  << "\n";
+      } else {
+        std::printf("seq=%llu t=%.4f u_mean=%.3f u_max=%.3f v_mean=%.3f v_max=%.3f\n",
+                    static_cast<unsigned long long>(h.seq), h.field_time_s, u.mean, u.max, v.mean,
+                    v.max);
+      }
+      std::fflush(stdout);
+    }
+    beast::error_code ec;
+    ws.close(websocket::close_code::normal, ec);
+    return kExitOk;
+  } catch (const beast::system_error& e) {
+    std::cerr << "windlog subscribe: " << e.code().message() << "\n";
+    return kExitFailure;
+  }
+}
+
+}  // namespace windlog::cli

@@ -1,0 +1,193 @@
+#include "daemon/api.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "wind/models.hpp"
+
+namespace windlog::daemon {
+
+namespace {
+
+using nlohmann::json;
+
+std::optional<std::int64_t> to_int(std::string_view text) {
+  std::int64_t v = 0;
+  const auto* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, v);
+  if (r.ec != std::errc() || r.ptr != end) return std::nullopt;
+  return v;
+}
+
+json optional_json(const std::optional<std::int64_t>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+json optional_json(const std::optional<double>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+server::HttpResponse ok(const json& body) {
+  return {200, "application/json", body.dump(-1, ' ', false, json::error_handler_t::replace)};
+}
+
+server::HttpResponse store_failure(const store::StoreError& e) {
+  if (e.code == store::StoreErrc::kNotFound) return json_error_response(404, "no such session");
+  return json_error_response(503, "store: " + e.describe());
+}
+
+json session_json(const store::SessionRow& s) {
+  return json{{"id", s.id},
+              {"started_ms", s.info.started_ms},
+              {"ended_ms", optional_json(s.ended_ms)},
+              {"device", s.info.device_path},
+              {"site", s.info.site},
+              {"terrain", s.info.terrain},
+              {"height_m", s.info.height_m},
+              {"roughness_m", s.info.roughness_m},
+              {"samples", s.sample_count},
+              {"mean_speed_ms", optional_json(s.mean_speed_ms)},
+              {"first_t_ms", optional_json(s.first_t_ms)},
+              {"last_t_ms", optional_json(s.last_t_ms)},
+              {"duration_ms", s.duration_ms()}};
+}
+
+json fit_json(const store::FitRow& f) {
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return json{{"id", f.id},
+              {"t_ms", f.window_end_ms},
+              {"window_start_ms", f.window_start_ms},
+              {"window_samples", f.sample_count},
+              {"A", num(f.params.a)},
+              {"B", num(f.params.b)},
+              {"alpha", num(f.params.alpha)},
+              {"beta", num(f.params.beta)},
+              {"gamma", num(f.params.gamma)},
+              {"mean_speed_ms", num(f.mean_speed_ms)},
+              {"max_speed_ms", num(f.max_speed_ms)},
+              {"sigma_ms", num(f.sigma_ms)},
+              {"ustar_ms", num(f.ustar_ms)},
+              {"turbulence_intensity", num(f.turbulence_intensity)},
+              {"cost", num(f.cost)},
+              {"logrms_fit", num(f.logrms_fit)},
+              {"logrms_kaimal", num(f.logrms_kaimal)},
+              {"fm", num(f.fm)},
+              {"gm", num(f.gm)},
+              {"converged", f.converged},
+              {"mode", f.mode}};
+}
+
+}  // namespace
+
+server::HttpResponse json_error_response(unsigned status, std::string_view message) {
+  return {status, "application/json",
+          json{{"error", message}}.dump(-1, ' ', false, json::error_handler_t::replace)};
+}
+
+store::Store* StoreApi::reader() {
+  if (!reader_) {
+    store::OpenOptions o;
+    o.read_only = true;
+    auto s = store::Store::open(db_path_, o);
+    if (!s) return nullptr;
+    reader_.emplace(std::move(*s));
+  }
+  return &*reader_;
+}
+
+std::optional<server::HttpResponse> StoreApi::get(std::string_view path,
+                                                  const std::map<std::string, std::string>& query) {
+  constexpr std::string_view kSessions = "/api/sessions";
+  if (path.substr(0, kSessions.size()) != kSessions) return std::nullopt;
+  store::Store* db = reader();
+  if (!db) return json_error_response(503, "database not readable");
+  std::string_view rest = path.substr(kSessions.size());
+  if (rest.empty() || rest == "/") {
+    auto rows = db->list_sessions();
+    if (!rows) return store_failure(rows.error());
+    json out = json::array();
+    for (auto it = rows->rbegin(); it != rows->rend(); ++it) out.push_back(session_json(*it));
+    return ok(out);
+  }
+  if (rest.front() != '/') return std::nullopt;
+  rest.remove_prefix(1);
+  const auto slash = rest.find('/');
+  const auto id = to_int(rest.substr(0, slash));
+  if (!id) return json_error_response(400, "session id must be an integer");
+  const std::string_view what = slash == std::string_view::npos ? "" : rest.substr(slash + 1);
+  if (what.empty()) {
+    auto row = db->get_session(*id);
+    if (!row) return store_failure(row.error());
+    return ok(session_json(*row));
+  }
+  if (what == "fits") {
+    auto session = db->get_session(*id);
+    if (!session) return store_failure(session.error());
+    auto fits = db->list_fits(*id);
+    if (!fits) return store_failure(fits.error());
+    json out = json::array();
+    for (const auto& f : *fits) out.push_back(fit_json(f));
+    return ok(out);
+  }
+  if (what == "samples") {
+    store::TimeRange range;
+    for (const auto& [key, target] : {std::pair{"from", &range.from_ms}, {"to", &range.to_ms}}) {
+      if (const auto it = query.find(key); it != query.end()) {
+        const auto v = to_int(it->second);
+        if (!v) return json_error_response(400, std::string(key) + " must be integer Unix ms");
+        *target = *v;
+      }
+    }
+    auto session = db->get_session(*id);
+    if (!session) return store_failure(session.error());
+    json t = json::array(), speed = json::array();
+    bool truncated = false;
+    auto scanned = db->scan_samples(*id, range, [&](const store::SampleRow& r) {
+      if (t.size() >= kMaxApiSampleRows) {
+        truncated = true;
+        return false;
+      }
+      t.push_back(r.t_ms);
+      speed.push_back(r.speed_ms);
+      return true;
+    });
+    if (!scanned) return store_failure(scanned.error());
+    return ok(json{{"session", *id}, {"t_ms", t}, {"speed_ms", speed}, {"truncated", truncated}});
+  }
+  return json_error_response(404, "unknown path");
+}
+
+std::string spectrum_json(const wind::FitResult& fit, double height_m, int window_samples,
+                          std::string_view source) {
+  const double U = fit.stats.mean_speed_ms;
+  const double ustar = fit.stats.ustar_ms;
+  auto model = [&](wind::ModelKind kind) {
+    wind::SpectrumModel m;
+    m.kind = kind;
+    m.olesen = fit.params;
+    m.height_m = height_m;
+    m.mean_speed_ms = U;
+    m.ustar_ms = ustar;
+    return m;
+  };
+  const auto& n = fit.binned.freq_hz;
+  auto curve = [&](const wind::SpectrumModel& m) {
+    json s = json::array();
+    for (double f : n) s.push_back(m.psd(f));
+    return json{{"n_hz", n}, {"s", s}};
+  };
+  json out{{"window_samples", window_samples},
+           {"height_m", height_m},
+           {"mean_speed_ms", U},
+           {"ustar_ms", ustar},
+           {"sigma_ms", fit.stats.sigma_ms},
+           {"source", source},
+           {"converged", fit.converged},
+           {"measured", {{"n_hz", n}, {"s", fit.binned.psd}, {"count", fit.binned.count}}},
+           {"olesen", curve(model(wind::ModelKind::kOlesen))},
+           {"kaimal", curve(model(wind::ModelKind::kKaimalU))},
+           {"kolmogorov", curve(model(wind::ModelKind::kKolmogorov))}};
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace windlog::daemon

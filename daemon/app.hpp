@@ -1,0 +1,102 @@
+#pragma once
+// windlogd's wiring on one Boost.Asio event loop (issue #5):
+//   ingest -> store (flushed every store.flush_interval_s) + in-memory ring + live field low band
+//   every model.refit_every samples -> Refitter (worker) -> posted back -> store, cross-fade
+//   device status -> store events + client events
+//   server (HTTP, JSON API, WebSocket hub) <- live field frames
+//   signals: SIGTERM/SIGINT flush, close the session and leave the loop (exit 0); SIGHUP reloads
+//   sd_notify: READY=1 once the store is open and the port listens, WATCHDOG=1, STATUS=.
+
+#include <utility>  // before Asio (GCC 12, C++20)
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <chrono>
+#include <deque>
+#include <memory>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+
+#include "daemon/api.hpp"
+#include "daemon/config.hpp"
+#include "daemon/ingest.hpp"
+#include "daemon/live_field.hpp"
+#include "daemon/live_model.hpp"
+#include "daemon/refit.hpp"
+#include "daemon/server/server.hpp"
+#include "schema/store.hpp"
+
+namespace windlog::daemon {
+
+struct AppCounters {
+  std::uint64_t samples = 0;
+  std::uint64_t samples_refused = 0;  // store.append errors
+  std::uint64_t refits = 0;
+  std::uint64_t refits_failed = 0;   // error or not converged
+  std::uint64_t refits_skipped = 0;  // previous fit still running
+  std::uint64_t events_failed = 0;   // record_event errors
+};
+
+class App : public server::ServerHooks {
+ public:
+  App(boost::asio::io_context& io, Invocation invocation, std::string default_web_root);
+  ~App() override;
+
+  // Opens the store and session, starts the field, the server and ingest, then READY=1.
+  // An error here is fatal (the caller exits 1): bad database, port in use.
+  Expected<void, std::string> start();
+
+  std::string hello_json() override;
+  server::HttpResponse api_get(std::string_view path,
+                               const std::map<std::string, std::string>& query) override;
+
+ private:
+  void on_sample(const lutron::Sample& s);
+  void on_device(protocol::DeviceStatus status, const std::string& port, const std::string& detail);
+  void maybe_refit();
+  void on_refit(RefitOutcome outcome);
+  void record_event(store::EventKind kind, const nlohmann::json& details);
+  void schedule_flush();
+  void flush_store();
+  void schedule_status();
+  void wait_signals();
+  void reload();
+  void shutdown();
+  void wait_for_sessions();
+  std::string status_json();
+  static std::int64_t now_ms();
+
+  boost::asio::io_context& io_;
+  Invocation invocation_;
+  std::string default_web_root_;
+  Config config_;
+  std::optional<store::Store> store_;
+  store::SessionId session_ = 0;
+  std::unique_ptr<StoreApi> store_api_;
+  LiveModel model_;
+  std::unique_ptr<LiveField> field_;
+  std::unique_ptr<server::Server> server_;
+  std::unique_ptr<Ingest> ingest_;
+  std::unique_ptr<Refitter> refitter_;
+  boost::asio::signal_set signals_;
+  boost::asio::steady_timer flush_timer_, status_timer_, exit_timer_;
+  std::optional<std::chrono::microseconds> watchdog_;
+  std::chrono::steady_clock::time_point exit_deadline_{};
+
+  std::deque<double> ring_speed_;  // the last model.window samples
+  std::deque<std::int64_t> ring_t_ms_;
+  std::size_t since_refit_ = 0;
+  std::optional<wind::FitResult> last_fit_;
+  std::chrono::steady_clock::time_point last_fit_at_{};
+  std::chrono::steady_clock::time_point started_at_{};
+  std::int64_t last_sample_ms_ = 0;
+  protocol::DeviceStatus device_status_ = protocol::DeviceStatus::kDisconnected;
+  std::string device_port_;
+  AppCounters counters_;
+  bool flush_failing_ = false;
+  bool stopping_ = false;
+};
+
+}  // namespace windlog::daemon

@@ -1,0 +1,170 @@
+#include "daemon/live_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "daemon/log.hpp"
+#include "daemon/protocol/frame.hpp"
+#include "wind/profile.hpp"
+
+namespace windlog::daemon {
+
+namespace {
+constexpr std::size_t kMaxStepsPerAdvance = 1 << 16;
+constexpr double kIntervalSmoothing = 0.2;  // EMA weight of the newest inter-sample time
+constexpr double kMinRampS = 0.01, kMaxRampS = 2.0;
+
+std::int64_t unix_time_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+Expected<std::unique_ptr<LiveField>, std::string> LiveField::create(const LiveFieldOptions& opt,
+                                                                    const wind::SpectrumModel& u,
+                                                                    const wind::SpectrumModel& v) {
+  const double dt_s = 1.0 / opt.rate_hz;
+  wind::StreamGenerator::Config gc;
+  gc.points = opt.points;
+  gc.dt_s = dt_s;
+  gc.block_samples = wind::StreamGenerator::recommended_block_samples(dt_s, opt.lowcut_hz);
+  gc.seed = opt.seed;
+  gc.lowcut_hz = opt.lowcut_hz;
+  gc.crossover = wind::Crossover::kButterworth2;
+  const auto ahead_steps = static_cast<std::size_t>(std::ceil(opt.ahead_s * opt.rate_hz));
+  auto high = HighBand::start(gc, u, v, ahead_steps);
+  if (!high) return unexpected(high.error());
+  // The low-pass runs on the 1 Hz series.
+  auto lp = wind::CausalLowPass::create(opt.lowcut_hz, 1.0);
+  if (!lp) return unexpected("low band: " + lp.error().message);
+  const auto capacity = static_cast<std::size_t>(std::ceil(opt.history_s * opt.rate_hz)) + 2;
+  auto history = wind::TaylorHistory::create(opt.points, capacity, dt_s, opt.spacing_m);
+  if (!history) return unexpected("taylor history: " + history.error().message);
+  return std::unique_ptr<LiveField>(
+      new LiveField(opt, std::move(*high), std::move(*lp), std::move(*history)));
+}
+
+LiveField::LiveField(const LiveFieldOptions& opt, std::unique_ptr<HighBand> high,
+                     wind::CausalLowPass lp, wind::TaylorHistory history)
+    : opt_(opt),
+      high_(std::move(high)),
+      lowpass_(std::move(lp)),
+      history_(std::move(history)),
+      epoch_(std::chrono::steady_clock::now()),
+      dt_s_(1.0 / opt.rate_hz),
+      ramp_from_(opt.initial_speed_ms),
+      ramp_to_(opt.initial_speed_ms) {}
+
+double LiveField::field_time_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
+}
+
+double LiveField::lowband_delay_s() const {
+  return lowpass_.group_delay_s() + 1.0;
+}
+
+double LiveField::low_band_at(double t_s) const {
+  const double a = std::clamp((t_s - ramp_start_s_) / ramp_len_s_, 0.0, 1.0);
+  return ramp_from_ + a * (ramp_to_ - ramp_from_);
+}
+
+double LiveField::low_band_ms() const {
+  return low_band_at(field_time_s());
+}
+
+void LiveField::on_sample(double speed_ms) {
+  const double now = field_time_s();
+  if (last_sample_s_ >= 0) {
+    const double gap = now - last_sample_s_;
+    sample_interval_s_ += kIntervalSmoothing * (gap - sample_interval_s_);
+  }
+  last_sample_s_ = now;
+  ramp_from_ = low_band_at(now);
+  ramp_to_ = lowpass_.step(speed_ms);
+  ramp_start_s_ = now;
+  ramp_len_s_ = std::clamp(sample_interval_s_, kMinRampS, kMaxRampS);
+}
+
+Expected<void, std::string> LiveField::set_models(const wind::SpectrumModel& u,
+                                                  const wind::SpectrumModel& v, double crossfade_s,
+                                                  bool is_default) {
+  if (!HighBand::valid_model(u) || !HighBand::valid_model(v)) {
+    return unexpected(std::string("model needs positive mean speed, height and u*"));
+  }
+  high_->set_models(u, v, crossfade_s);
+  model_default_ = is_default;
+  return {};
+}
+
+void LiveField::advance_to(double t_s) {
+  if (any_generated_ && t_s <= generated_until_s_) return;
+  std::size_t steps = 0;
+  if (!any_generated_ || t_s - generated_until_s_ > opt_.history_s) {
+    // Nothing to continue from (start, or nobody watched for longer than the history): fill
+    // the history ending at t_s; the generator's own output is continuous regardless.
+    // Steps sit on the grid k * dt (see render()).
+    steps = static_cast<std::size_t>(std::ceil(opt_.history_s / dt_s_));
+    generated_until_s_ = std::floor(t_s / dt_s_) * dt_s_ - static_cast<double>(steps) * dt_s_;
+  } else {
+    steps = static_cast<std::size_t>(std::ceil((t_s - generated_until_s_) / dt_s_));
+  }
+  steps = std::min(steps, kMaxStepsPerAdvance);
+  const std::size_t P = opt_.points;
+  step_u_.resize(steps * P);
+  step_v_.resize(steps * P);
+  high_->take(steps, step_u_, step_v_);
+  for (std::size_t k = 0; k < steps; ++k) {
+    const double t_k = generated_until_s_ + static_cast<double>(k + 1) * dt_s_;
+    const auto low = static_cast<float>(low_band_at(t_k));
+    for (std::size_t p = 0; p < P; ++p) step_u_[k * P + p] += low;
+  }
+  auto r = history_.push(steps, step_u_, step_v_);
+  if (!r) log::error("field", "history push: {}", r.error().message);
+  generated_until_s_ += static_cast<double>(steps) * dt_s_;
+  any_generated_ = true;
+}
+
+server::SharedFrame LiveField::render(const server::GroupKey& key, std::uint64_t seq, double t_s) {
+  advance_to(t_s);
+  const double factor = wind::scale_to_height(1.0, opt_.sensor_height_m, key.height_m, opt_.alpha);
+  const double mean_ms = low_band_at(t_s) * factor;
+  const double convect_ms = std::max(mean_ms, kMinConvectionSpeedMs);
+  const auto cells = static_cast<std::size_t>(key.grid.nx) * static_cast<std::size_t>(key.grid.ny);
+  grid_u_.resize(cells);
+  grid_v_.resize(cells);
+  const wind::TaylorGrid grid{static_cast<std::size_t>(key.grid.nx),
+                              static_cast<std::size_t>(key.grid.ny), key.grid.dx_m, key.grid.dy_m};
+  // The history is at sensor height; lags are x / U at the target height (where the grass is).
+  // Sample at the generator step nearest to t_s (at most half a step away): interpolating
+  // between steps in time would low-pass the high band (a half-step blend cancels the Nyquist).
+  const double behind_s = std::max(0.0, std::round((generated_until_s_ - t_s) / dt_s_) * dt_s_);
+  auto r = history_.sample(grid, convect_ms, behind_s, grid_u_, grid_v_);
+  if (!r) {
+    log::error("field", "taylor sample: {}", r.error().message);
+    return nullptr;
+  }
+  const auto f = static_cast<float>(factor);
+  for (auto& x : grid_u_) x *= f;
+  for (auto& x : grid_v_) x *= f;
+
+  protocol::FrameHeader h;
+  h.seq = seq;
+  h.server_time_us = unix_time_us();
+  h.field_time_s = t_s;
+  h.nx = static_cast<std::uint16_t>(key.grid.nx);
+  h.ny = static_cast<std::uint16_t>(key.grid.ny);
+  h.components = key.components;
+  h.flags = static_cast<std::uint8_t>((model_default_ ? protocol::kFlagDefaultModel : 0) |
+                                      (offline_ ? protocol::kFlagDeviceOffline : 0));
+  h.dx_m = static_cast<float>(key.grid.dx_m);
+  h.dy_m = static_cast<float>(key.grid.dy_m);
+  h.height_m = static_cast<float>(key.height_m);
+  h.mean_speed_ms = static_cast<float>(mean_ms);
+  h.direction_deg = static_cast<float>(opt_.direction_deg);
+  h.rate_hz = static_cast<float>(key.rate_hz);
+  return std::make_shared<const std::vector<std::byte>>(
+      protocol::encode_frame(h, grid_u_, grid_v_));
+}
+
+}  // namespace windlog::daemon

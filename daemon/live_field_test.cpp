@@ -1,0 +1,113 @@
+#include "daemon/live_field.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "daemon/live_model.hpp"
+#include "daemon/protocol/frame.hpp"
+#include "wind/profile.hpp"
+
+namespace windlog::daemon {
+namespace {
+
+constexpr double kRateHz = 20;
+constexpr double kDt = 1.0 / kRateHz;
+constexpr double kSensorM = 3.0;
+constexpr double kAlpha = 0.22;
+constexpr double kInitialMs = 3.81;
+constexpr double kValueTol = 1e-4;  // float arrays, exact up to rounding
+
+LiveFieldOptions options() {
+  LiveFieldOptions o;
+  o.points = 4;
+  o.spacing_m = 1.0;
+  o.rate_hz = kRateHz;
+  o.lowcut_hz = 0.05;
+  o.history_s = 20;
+  o.seed = 11;
+  o.sensor_height_m = kSensorM;
+  o.alpha = kAlpha;
+  o.initial_speed_ms = kInitialMs;
+  o.ahead_s = 0.5;
+  return o;
+}
+
+std::unique_ptr<LiveField> make_field() {
+  Config c;
+  c.height_m = kSensorM;
+  c.roughness_m = 0.3;
+  c.default_speed_ms = kInitialMs;
+  const LiveModel m = default_model(c);
+  auto f = LiveField::create(options(), m.u, m.v);
+  if (!f) throw std::runtime_error(f.error());
+  return std::move(*f);
+}
+
+server::GroupKey key(int nx, int ny, double dx_m, double height_m) {
+  server::GroupKey k;
+  k.grid = {nx, ny, dx_m, 1.0};
+  k.rate_hz = kRateHz;
+  k.height_m = height_m;
+  k.components = protocol::kComponentU | protocol::kComponentV;
+  return k;
+}
+
+protocol::FrameView decode(const server::SharedFrame& f) {
+  auto v = protocol::decode_frame(*f);
+  if (!v) throw std::runtime_error(v.error().message);
+  return std::move(*v);
+}
+
+TEST(LiveField, BeforeAnySampleTheLowBandIsTheDefaultSpeed) {
+  auto field = make_field();
+  const auto f = decode(field->render(key(2, 2, 1, kSensorM), 0, 100 * kDt));
+  EXPECT_NEAR(f.header.mean_speed_ms, kInitialMs, 1e-5);
+  EXPECT_TRUE(f.header.flags & protocol::kFlagDefaultModel);
+  EXPECT_EQ(f.header.seq, 0u);
+}
+
+TEST(LiveField, HeightScalesTheWholeVelocityByThePowerLaw) {
+  auto field = make_field();
+  const double t = 200 * kDt;
+  const auto at_sensor = decode(field->render(key(1, 4, 1, kSensorM), 0, t));
+  const auto at_grass = decode(field->render(key(1, 4, 1, 0.5), 0, t));
+  const double factor = wind::scale_to_height(1.0, kSensorM, 0.5, kAlpha);
+  EXPECT_NEAR(at_grass.header.mean_speed_ms, kInitialMs * factor, 1e-5);
+  for (std::size_t i = 0; i < at_sensor.u.size(); ++i) {
+    EXPECT_NEAR(at_grass.u[i], static_cast<double>(at_sensor.u[i]) * factor, kValueTol);
+    EXPECT_NEAR(at_grass.v[i], static_cast<double>(at_sensor.v[i]) * factor, kValueTol);
+  }
+}
+
+TEST(LiveField, TaylorDownstreamPointsSeeTheUpstreamPast) {
+  auto field = make_field();
+  constexpr int kLagSteps = 5;
+  const double dx_m = kInitialMs * kLagSteps * kDt;  // x / U = 5 steps
+  const double t0 = 300 * kDt;
+  const auto upstream = decode(field->render(key(1, 4, dx_m, kSensorM), 0, t0));
+  const auto later = decode(field->render(key(2, 4, dx_m, kSensorM), 1, t0 + kLagSteps * kDt));
+  for (int row = 0; row < 4; ++row) {
+    EXPECT_NEAR(later.u[static_cast<std::size_t>(row) * 2 + 1],
+                upstream.u[static_cast<std::size_t>(row)], kValueTol)
+        << "row " << row;
+  }
+  // And the field does move: the point at x = 0 changed over those 5 steps.
+  EXPECT_NE(later.u[0], upstream.u[0]);
+}
+
+TEST(LiveField, LowBandFollowsTheMeasuredSpeed) {
+  auto field = make_field();
+  constexpr double kMeasuredMs = 8.0;
+  // Many samples in quick succession: the 0.05 Hz low-pass of a constant settles on it.
+  for (int i = 0; i < 400; ++i) field->on_sample(kMeasuredMs);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_NEAR(field->low_band_ms(), kMeasuredMs, 0.01);
+  const auto f = decode(field->render(key(1, 1, 1, kSensorM), 0, field->field_time_s()));
+  EXPECT_NEAR(f.header.mean_speed_ms, kMeasuredMs, 0.01);
+  EXPECT_GT(field->lowband_delay_s(), 1.0);
+}
+
+}  // namespace
+}  // namespace windlog::daemon

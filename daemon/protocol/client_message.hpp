@@ -1,0 +1,79 @@
+#pragma once
+// Client -> server JSON messages of protocol v1 (docs/protocol.md section 3), parsed and
+// validated against the server's limits. Pure: a message string in, a typed message or a typed
+// error naming the offending field out. The connection survives every error returned here.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "common/expected.hpp"
+
+namespace windlog::daemon::protocol {
+
+// What the server accepts; announced in the hello.
+struct Limits {
+  int max_clients = 256;
+  int max_nx = 256;
+  int max_ny = 64;
+  int max_grid_cells = 16384;
+  double min_rate_hz = 1;
+  double max_rate_hz = 60;
+  std::size_t max_message_bytes = 4096;
+  int queue_frames = 4;
+};
+
+inline constexpr double kMinGridSpacingM = 0.0;  // exclusive
+inline constexpr double kMaxGridSpacingM = 1000.0;
+inline constexpr double kMinHeightM = 0.01;
+inline constexpr double kMaxHeightM = 200.0;
+
+struct Grid {
+  int nx = 0, ny = 0;
+  double dx_m = 0, dy_m = 0;
+  auto operator<=>(const Grid&) const = default;
+};
+
+struct Subscription {
+  Grid grid;
+  double rate_hz = 0;
+  double height_m = 0;
+  bool u = true, v = true;             // components
+  bool samples = false, fits = false;  // channels
+  std::optional<std::string> token;
+};
+
+struct SubscribeMsg {
+  Subscription sub;
+};
+struct UnsubscribeMsg {};
+struct PingMsg {
+  std::string id_json = "null";  // the client's id, re-serialised, echoed in the pong
+};
+using ClientMessage = std::variant<SubscribeMsg, UnsubscribeMsg, PingMsg>;
+
+enum class ErrorCode {
+  kBadJson,
+  kBadMessage,
+  kUnknownType,
+  kBadField,
+  kTooLarge,
+  kUnauthorized,
+  kLimit
+};
+std::string_view error_code_name(ErrorCode code);  // "bad_json", ... as on the wire
+
+struct ProtocolError {
+  ErrorCode code;
+  std::string field;  // dotted path for kBadField, else empty
+  std::string message;
+};
+
+// Parse one text message. default_height_m fills a missing height_m (the sensor height).
+Expected<ClientMessage, ProtocolError> parse_client_message(std::string_view text,
+                                                            const Limits& limits,
+                                                            double default_height_m);
+
+}  // namespace windlog::daemon::protocol

@@ -1,0 +1,108 @@
+#include "daemon/protocol/frame.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <numeric>
+
+namespace windlog::daemon::protocol {
+namespace {
+
+FrameHeader sample_header() {
+  FrameHeader h;
+  h.seq = 0x0102030405060708ull;
+  h.server_time_us = 1765600000123456;
+  h.field_time_s = 12.5;
+  h.nx = 3;
+  h.ny = 2;
+  h.components = kComponentU | kComponentV;
+  h.flags = kFlagDefaultModel;
+  h.dx_m = 0.25f;
+  h.dy_m = 0.5f;
+  h.height_m = 0.5f;
+  h.mean_speed_ms = 2.75f;
+  h.direction_deg = 270.0f;
+  h.rate_hz = 60.0f;
+  return h;
+}
+
+TEST(Frame, LayoutMatchesTheDocumentedOffsets) {
+  const FrameHeader h = sample_header();
+  std::vector<float> u(6), v(6);
+  std::iota(u.begin(), u.end(), 1.0f);
+  std::iota(v.begin(), v.end(), -6.0f);
+  const auto bytes = encode_frame(h, u, v);
+  ASSERT_EQ(bytes.size(), 64u + 2 * 6 * 4);
+  EXPECT_EQ(std::memcmp(bytes.data(), "WLF1", 4), 0);
+  // Little-endian u16 version = 1 at offset 4, header size 64 at 6.
+  EXPECT_EQ(std::to_integer<int>(bytes[4]), 1);
+  EXPECT_EQ(std::to_integer<int>(bytes[5]), 0);
+  EXPECT_EQ(std::to_integer<int>(bytes[6]), 64);
+  // seq's least significant byte first.
+  EXPECT_EQ(std::to_integer<int>(bytes[8]), 0x08);
+  EXPECT_EQ(std::to_integer<int>(bytes[15]), 0x01);
+  EXPECT_EQ(std::to_integer<int>(bytes[32]), 3);  // nx
+  EXPECT_EQ(std::to_integer<int>(bytes[34]), 2);  // ny
+  EXPECT_EQ(std::to_integer<int>(bytes[36]), 3);  // u and v
+  EXPECT_EQ(std::to_integer<int>(bytes[37]), 1);  // default model flag
+  float first_u = 0, first_v = 0, dir = 0;
+  std::memcpy(&first_u, bytes.data() + 64, 4);
+  std::memcpy(&first_v, bytes.data() + 64 + 6 * 4, 4);
+  std::memcpy(&dir, bytes.data() + 56, 4);
+  EXPECT_EQ(first_u, 1.0f);
+  EXPECT_EQ(first_v, -6.0f);
+  EXPECT_EQ(dir, 270.0f);
+}
+
+TEST(Frame, RoundTrips) {
+  const FrameHeader h = sample_header();
+  std::vector<float> u{1, 2, 3, 4, 5, 6}, v{6, 5, 4, 3, 2, 1};
+  const auto bytes = encode_frame(h, u, v);
+  auto f = decode_frame(bytes);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->header.seq, h.seq);
+  EXPECT_EQ(f->header.server_time_us, h.server_time_us);
+  EXPECT_EQ(f->header.field_time_s, h.field_time_s);
+  EXPECT_EQ(f->header.nx, 3);
+  EXPECT_EQ(f->header.ny, 2);
+  EXPECT_EQ(f->header.mean_speed_ms, h.mean_speed_ms);
+  EXPECT_EQ(f->u, u);
+  EXPECT_EQ(f->v, v);
+}
+
+TEST(Frame, OnlyPresentComponentsAreWritten) {
+  FrameHeader h = sample_header();
+  h.components = kComponentV;
+  std::vector<float> v{6, 5, 4, 3, 2, 1};
+  const auto bytes = encode_frame(h, {}, v);
+  ASSERT_EQ(bytes.size(), frame_bytes(3, 2, kComponentV));
+  auto f = decode_frame(bytes);
+  ASSERT_TRUE(f);
+  EXPECT_TRUE(f->u.empty());
+  EXPECT_EQ(f->v, v);
+}
+
+TEST(Frame, ShortArraysAreRefused) {
+  const FrameHeader h = sample_header();
+  std::vector<float> u(5), v(6);
+  EXPECT_TRUE(encode_frame(h, u, v).empty());
+}
+
+TEST(Frame, DecodeRejectsDamagedFrames) {
+  const FrameHeader h = sample_header();
+  std::vector<float> u(6), v(6);
+  auto bytes = encode_frame(h, u, v);
+
+  EXPECT_EQ(decode_frame(std::span(bytes).first(63)).error().code, FrameError::kTooShort);
+  EXPECT_EQ(decode_frame(std::span(bytes).first(bytes.size() - 1)).error().code,
+            FrameError::kBadSize);
+  auto bad_magic = bytes;
+  bad_magic[0] = std::byte{'X'};
+  EXPECT_EQ(decode_frame(bad_magic).error().code, FrameError::kBadMagic);
+  auto bad_version = bytes;
+  bad_version[4] = std::byte{2};
+  EXPECT_EQ(decode_frame(bad_version).error().code, FrameError::kBadVersion);
+}
+
+}  // namespace
+}  // namespace windlog::daemon::protocol

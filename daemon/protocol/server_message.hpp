@@ -1,0 +1,70 @@
+#pragma once
+// Server -> client JSON messages of protocol v1 (docs/protocol.md sections 2, 3, 5, 6). Pure
+// builders from plain value types; the daemon fills the structs, the server sends the strings.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "daemon/protocol/client_message.hpp"
+#include "wind/models.hpp"
+
+namespace windlog::daemon::protocol {
+
+inline constexpr int kProtocolVersion = 1;
+
+// The live model as announced to clients (section 5).
+struct ModelInfo {
+  bool is_default = true;  // "source": "default" until the first fit, then "fit"
+  std::string preset;      // the configured default preset ("case1", ..., "kaimal"); "" for fits
+  std::string kind = "olesen";  // wind::model_kind_name of the family
+  wind::OlesenParams params{};
+  double mean_speed_ms = 0, sigma_ms = 0, ustar_ms = 0, height_m = 0;
+  std::optional<std::int64_t> fit_id;
+  std::optional<std::int64_t> fitted_at_ms;
+  int window_samples = 0;
+};
+
+enum class DeviceStatus { kConnected, kDisconnected, kSilent, kReconnecting };
+std::string_view device_status_name(DeviceStatus status);
+
+struct FieldInfo {
+  double rate_hz = 60;
+  int points = 64;
+  double spacing_m = 0.5;
+  double lowcut_hz = 0.05;
+  double lowband_delay_s = 0;
+  double history_s = 60;
+};
+
+struct HelloInfo {
+  std::string server = "windlogd";
+  std::string station, site, terrain;
+  double sensor_height_m = 3, roughness_m = 0.3, alpha = 0.22, direction_deg = 0;
+  bool auth_required = false;
+  ModelInfo model;
+  FieldInfo field;
+  DeviceStatus device_status = DeviceStatus::kDisconnected;
+  std::string device_port;
+  Limits limits;
+};
+
+std::string hello_json(const HelloInfo& hello);
+std::string error_json(const ProtocolError& error);
+std::string subscribed_json(const Subscription& sub, std::size_t frame_bytes);
+std::string unsubscribed_json();
+std::string pong_json(std::string_view id_json, std::int64_t server_time_us);
+
+// The model object alone, as JSON text (also used by /api/status).
+std::string model_json(const ModelInfo& model);
+
+std::string model_event_json(const ModelInfo& model, double crossfade_s);
+std::string fit_failed_event_json(std::string_view reason, int window_samples);
+std::string fit_event_json(std::optional<std::int64_t> fit_id, bool converged, double cost,
+                           const ModelInfo& model);
+std::string device_event_json(DeviceStatus status, std::string_view port, std::string_view detail);
+std::string dropped_event_json(std::uint64_t dropped, std::uint64_t total_dropped);
+std::string sample_json(std::int64_t t_ms, double speed_ms);
+
+}  // namespace windlog::daemon::protocol

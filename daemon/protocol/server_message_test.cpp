@@ -1,0 +1,72 @@
+#include "daemon/protocol/server_message.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace windlog::daemon::protocol {
+namespace {
+
+using nlohmann::json;
+
+TEST(ServerMessage, HelloCarriesVersionModelAndLimits) {
+  HelloInfo h;
+  h.station = "am4204";
+  h.site = "garden";
+  h.sensor_height_m = 2.5;
+  h.model.is_default = true;
+  h.model.preset = "case2";
+  h.model.params.A = 8283;
+  h.limits.max_rate_hz = 42;
+  const json j = json::parse(hello_json(h));
+  EXPECT_EQ(j["type"], "hello");
+  EXPECT_EQ(j["protocol"], kProtocolVersion);
+  EXPECT_EQ(j["site"], "garden");
+  EXPECT_EQ(j["sensor_height_m"], 2.5);
+  EXPECT_EQ(j["model"]["source"], "default");
+  EXPECT_EQ(j["model"]["preset"], "case2");
+  EXPECT_EQ(j["model"]["A"], 8283);
+  EXPECT_TRUE(j["model"]["fit_id"].is_null());
+  EXPECT_EQ(j["limits"]["max_rate_hz"], 42);
+}
+
+TEST(ServerMessage, ErrorNamesFieldOnlyWhenThereIsOne) {
+  const json with = json::parse(error_json({ErrorCode::kBadField, "grid.nx", "too big"}));
+  EXPECT_EQ(with["code"], "bad_field");
+  EXPECT_EQ(with["field"], "grid.nx");
+  const json without = json::parse(error_json({ErrorCode::kBadJson, "", "nope"}));
+  EXPECT_EQ(without["code"], "bad_json");
+  EXPECT_FALSE(without.contains("field"));
+}
+
+TEST(ServerMessage, InvalidUtf8FromClientsDoesNotThrow) {
+  const std::string bad = "unknown type \"\xff\xfe\"";
+  EXPECT_NO_THROW(json::parse(error_json({ErrorCode::kUnknownType, "type", bad})));
+}
+
+TEST(ServerMessage, SubscribedEchoesTheNormalisedSubscription) {
+  Subscription s;
+  s.grid = {4, 2, 0.5, 0.5};
+  s.rate_hz = 30;
+  s.height_m = 0.5;
+  s.u = true;
+  s.v = false;
+  s.fits = true;
+  const json j = json::parse(subscribed_json(s, 96));
+  EXPECT_EQ(j["subscription"]["grid"]["nx"], 4);
+  EXPECT_EQ(j["subscription"]["components"], json::array({"u"}));
+  EXPECT_EQ(j["subscription"]["channels"], json::array({"fits"}));
+  EXPECT_EQ(j["frame_bytes"], 96);
+}
+
+TEST(ServerMessage, EventsAreTagged) {
+  EXPECT_EQ(json::parse(dropped_event_json(3, 10))["event"], "dropped");
+  EXPECT_EQ(json::parse(dropped_event_json(3, 10))["total_dropped"], 10);
+  const json dev = json::parse(device_event_json(DeviceStatus::kSilent, "/dev/ttyUSB0", "5 s"));
+  EXPECT_EQ(dev["status"], "silent");
+  EXPECT_EQ(json::parse(fit_failed_event_json("no convergence", 1024))["event"], "fit_failed");
+  EXPECT_EQ(json::parse(pong_json("7", 99))["id"], 7);
+}
+
+}  // namespace
+}  // namespace windlog::daemon::protocol

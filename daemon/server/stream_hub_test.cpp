@@ -1,0 +1,138 @@
+#include "daemon/server/stream_hub.hpp"
+
+#include <gtest/gtest.h>
+
+#include <boost/asio/io_context.hpp>
+#include <chrono>
+#include <cstring>
+
+namespace windlog::daemon::server {
+namespace {
+
+using namespace std::chrono_literals;
+
+class FakeSource : public FrameSource {
+ public:
+  double field_time_s() const override { return 100.0; }
+  SharedFrame render(const GroupKey& key, std::uint64_t seq, double t_s) override {
+    ++renders;
+    last_t_s = t_s;
+    auto buf = std::make_shared<std::vector<std::byte>>(16);
+    std::memcpy(buf->data(), &seq, 8);
+    const auto nx = static_cast<std::uint64_t>(key.grid.nx);
+    std::memcpy(buf->data() + 8, &nx, 8);
+    return buf;
+  }
+  int renders = 0;
+  double last_t_s = 0;
+};
+
+class FakeSubscriber : public Subscriber {
+ public:
+  void deliver_frame(const SharedFrame& f) override { frames.push_back(f); }
+  void deliver_text(const SharedText& t) override { texts.push_back(*t); }
+  std::vector<SharedFrame> frames;
+  std::vector<std::string> texts;
+};
+
+protocol::Subscription sub(int nx, double rate_hz) {
+  protocol::Subscription s;
+  s.grid = {nx, 4, 0.5, 0.5};
+  s.rate_hz = rate_hz;
+  s.height_m = 1;
+  return s;
+}
+
+std::uint64_t nx_of(const SharedFrame& f) {
+  std::uint64_t nx = 0;
+  std::memcpy(&nx, f->data() + 8, 8);
+  return nx;
+}
+
+TEST(StreamHub, SameSubscriptionSharesOneEncodedFrame) {
+  boost::asio::io_context io;
+  FakeSource source;
+  StreamHub hub(io, source);
+  auto a = std::make_shared<FakeSubscriber>();
+  auto b = std::make_shared<FakeSubscriber>();
+  hub.subscribe(a, sub(8, 50));
+  hub.subscribe(b, sub(8, 50));
+  EXPECT_EQ(hub.group_count(), 1u);
+  io.run_for(200ms);
+  ASSERT_GT(a->frames.size(), 3u);
+  // Same shared buffers, not copies: one render per tick for both.
+  const std::size_t common = std::min(a->frames.size(), b->frames.size());
+  for (std::size_t i = 0; i < common; ++i) EXPECT_EQ(a->frames[i].get(), b->frames[i].get());
+  EXPECT_EQ(static_cast<std::size_t>(source.renders), hub.counters().frames_rendered);
+  EXPECT_LE(static_cast<std::size_t>(source.renders), common + 1);
+}
+
+TEST(StreamHub, RateIsKeptAndFieldTimeIsNominal) {
+  boost::asio::io_context io;
+  FakeSource source;
+  StreamHub hub(io, source);
+  auto a = std::make_shared<FakeSubscriber>();
+  constexpr double kRateHz = 40;
+  hub.subscribe(a, sub(4, kRateHz));
+  io.run_for(500ms);
+  // 0.5 s at 40 Hz is 20 frames (+1 for the frame at t = 0); allow scheduling slack.
+  EXPECT_GE(a->frames.size(), 18u);
+  EXPECT_LE(a->frames.size(), 22u);
+  std::uint64_t seq = 0;
+  std::memcpy(&seq, a->frames.back()->data(), 8);
+  EXPECT_NEAR(source.last_t_s, 100.0 + static_cast<double>(seq) / kRateHz, 1e-9);
+}
+
+TEST(StreamHub, ChangingSubscriptionMovesTheClient) {
+  boost::asio::io_context io;
+  FakeSource source;
+  StreamHub hub(io, source);
+  auto a = std::make_shared<FakeSubscriber>();
+  hub.subscribe(a, sub(8, 50));
+  io.run_for(100ms);
+  hub.subscribe(a, sub(16, 50));
+  EXPECT_EQ(hub.group_count(), 1u);  // the empty old group is gone
+  a->frames.clear();
+  io.run_for(100ms);
+  ASSERT_FALSE(a->frames.empty());
+  for (const auto& f : a->frames) EXPECT_EQ(nx_of(f), 16u);
+  hub.unsubscribe(a.get());
+  EXPECT_EQ(hub.group_count(), 0u);
+  a->frames.clear();
+  io.run_for(60ms);
+  EXPECT_TRUE(a->frames.empty());
+}
+
+TEST(StreamHub, DeadSubscribersArePruned) {
+  boost::asio::io_context io;
+  FakeSource source;
+  StreamHub hub(io, source);
+  auto a = std::make_shared<FakeSubscriber>();
+  hub.subscribe(a, sub(8, 50));
+  a.reset();
+  io.run_for(100ms);
+  EXPECT_EQ(hub.group_count(), 0u);
+  EXPECT_EQ(hub.client_count(), 0u);
+}
+
+TEST(StreamHub, ChannelsReachOnlyTheirSubscribers) {
+  boost::asio::io_context io;
+  FakeSource source;
+  StreamHub hub(io, source);
+  auto plain = std::make_shared<FakeSubscriber>();
+  auto fits = std::make_shared<FakeSubscriber>();
+  auto idle = std::make_shared<FakeSubscriber>();
+  hub.subscribe(plain, sub(4, 10));
+  auto s = sub(4, 10);
+  s.fits = true;
+  hub.subscribe(fits, s);
+  hub.add_client(idle);
+  hub.publish_channel(Channel::kFits, "fit");
+  hub.publish_event("event");
+  EXPECT_EQ(plain->texts, std::vector<std::string>{"event"});
+  EXPECT_EQ(fits->texts, (std::vector<std::string>{"fit", "event"}));
+  EXPECT_EQ(idle->texts, std::vector<std::string>{"event"});
+}
+
+}  // namespace
+}  // namespace windlog::daemon::server

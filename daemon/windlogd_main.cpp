@@ -1,0 +1,57 @@
+// windlogd: the wind station daemon (issue #5). Parses the configuration, runs the App on one
+// event loop, and exits 0 after SIGTERM, 1 on a fatal start-up error, 2 on bad usage/config.
+#include <utility>  // before Asio (GCC 12, C++20)
+
+#include <boost/asio/io_context.hpp>
+#include <filesystem>
+#include <iostream>
+
+#include "daemon/app.hpp"
+#include "daemon/config.hpp"
+#include "daemon/log.hpp"
+
+namespace {
+
+// The installed web assets if present, else the source tree's web/ (running from a build dir).
+std::string default_web_root() {
+  std::error_code ec;
+  if (std::filesystem::is_directory(WINDLOGD_INSTALL_WEB_ROOT, ec))
+    return WINDLOGD_INSTALL_WEB_ROOT;
+  return WINDLOGD_SOURCE_WEB_ROOT;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace windlog::daemon;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  auto inv = parse_invocation(args, default_web_root());
+  if (!inv) {
+    std::cerr << "windlogd: " << inv.error().message << "\n";
+    return 2;
+  }
+  switch (inv->action) {
+    case Action::kHelp:
+      std::cout << inv->help_text;
+      return 0;
+    case Action::kVersion:
+      std::cout << "windlogd 0.1.0\n";
+      return 0;
+    case Action::kCheckConfig:
+      std::cout << "windlogd: configuration ok"
+                << (inv->config.config_path.empty() ? std::string(" (no file)")
+                                                    : " (" + inv->config.config_path + ")")
+                << "\n";
+      return 0;
+    case Action::kRun:
+      break;
+  }
+  boost::asio::io_context io;
+  App app(io, std::move(*inv), default_web_root());
+  if (auto started = app.start(); !started) {
+    log::error("daemon", "{}", started.error());
+    return 1;
+  }
+  io.run();
+  return 0;
+}
