@@ -1,10 +1,25 @@
 # One Google Benchmark program per bench_*.cpp. Speed targets are checked here, never by timed
 # unit tests. scripts/bench (issue #7) runs them beside the Python baselines.
 find_package(benchmark REQUIRED)
+
+# Shared inputs of the benchmarks (issue #7): the seeded paper-case windows that the C++ refit
+# benchmark and bench/baseline_refit.py both fit, and the tool that writes them to a file.
+add_library(windlog_bench_support STATIC support/paper_windows.cpp)
+target_include_directories(windlog_bench_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windlog_bench_support PUBLIC windlog_wind PRIVATE
+  nlohmann_json::nlohmann_json windlog_warnings)
+add_executable(write_bench_windows support/write_windows_main.cpp)
+target_link_libraries(write_bench_windows PRIVATE windlog_bench_support windlog_warnings)
+
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(src IN LISTS bench_sources)
   get_filename_component(stem ${src} NAME_WE)
   add_executable(${stem} ${src})
   target_link_libraries(${stem} PRIVATE windlog_wind benchmark::benchmark benchmark::benchmark_main
-    windlog_warnings)
+    windlog_bench_support windlog_warnings)
 endforeach()
+# The store benchmark measures the recording database (issue #4) on `windlog import/export`'s
+# code paths.
+target_link_libraries(bench_store PRIVATE windlog_store)
+
+add_subdirectory(loadgen)

@@ -1,0 +1,22 @@
+# windlog-loadgen (issue #7): the streaming load test's client side, a separate process. Beast
+# is confined to ws_clients.cpp; the rest is plain C++ (frame header, /proc sampling, summary).
+windlog_module(windlog_loadgen
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/frame_header.cpp ${CMAKE_CURRENT_SOURCE_DIR}/proc_sampler.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/phase_summary.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ws_clients.cpp
+  DEPS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+# Asio's scheduler (see daemon/CMakeLists.txt) and program_options' inlined std::string trip
+# GCC 12's -Wnull-dereference inside Boost headers; the warning is about Boost, not this code.
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/ws_clients.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/loadgen_main.cpp APPEND PROPERTY COMPILE_OPTIONS
+  -Wno-null-dereference)
+add_executable(windlog-loadgen loadgen_main.cpp)
+target_link_libraries(windlog-loadgen PRIVATE windlog_loadgen Boost::program_options
+  windlog_warnings)
+windlog_add_tests(DEPS windlog_loadgen)
+
+# A cheap end-to-end smoke (about 3 s), only when the daemon is part of this build.
+if(WINDLOG_BUILD_TESTS AND TARGET windlogd)
+  add_test(NAME loadgen_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.sh
+    $<TARGET_FILE:windlogd> $<TARGET_FILE:windlog-loadgen>)
+  set_tests_properties(loadgen_smoke PROPERTIES TIMEOUT 60)
+endif()
