@@ -12,7 +12,6 @@
 #include "wind/field.hpp"
 #include "wind/models.hpp"
 #include "wind/paper_cases.hpp"
-#include "wind/profile.hpp"
 
 namespace {
 
@@ -20,14 +19,7 @@ constexpr std::size_t kPoints = 64;
 constexpr std::size_t kSamples = 8192;
 
 windlog::wind::SpectrumModel case1_model(windlog::wind::ModelKind kind) {
-  const auto c = *windlog::wind::paper_case_by_name("case1");
-  windlog::wind::SpectrumModel m;
-  m.kind = kind;
-  m.olesen = c.olesen;
-  m.height_m = c.height_m;
-  m.mean_speed_ms = c.mean_speed_ms;
-  m.ustar_ms = windlog::wind::friction_velocity(c.mean_speed_ms, c.height_m, c.roughness_m);
-  return m;
+  return windlog::wind::paper_case_model(*windlog::wind::paper_case_by_name("case1"), kind);
 }
 
 void BM_Field64x8192(benchmark::State& state) {

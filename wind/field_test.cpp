@@ -10,7 +10,6 @@
 
 #include "wind/lowband.hpp"
 #include "wind/paper_cases.hpp"
-#include "wind/profile.hpp"
 #include "wind/synthesis.hpp"
 
 namespace windlog::wind {
@@ -25,14 +24,7 @@ constexpr double kMaxCorrelation = 0.1;  // issue #2: high band uncorrelated, |r
 constexpr double kFloatTolerance = 1e-5;
 
 SpectrumModel case1(ModelKind kind) {
-  const PaperCase c = *paper_case_by_name("case1");
-  SpectrumModel m;
-  m.kind = kind;
-  m.olesen = c.olesen;
-  m.height_m = c.height_m;
-  m.mean_speed_ms = c.mean_speed_ms;
-  m.ustar_ms = friction_velocity(c.mean_speed_ms, c.height_m, c.roughness_m);
-  return m;
+  return paper_case_model(*paper_case_by_name("case1"), kind);
 }
 
 // A "measured" 1 Hz series lasting as long as the field: a synthesized case-1 record.

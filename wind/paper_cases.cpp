@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "wind/profile.hpp"
+
 namespace windlog::wind {
 namespace {
 constexpr std::array<PaperCase, 3> kCases{{
@@ -19,6 +21,16 @@ std::optional<PaperCase> paper_case_by_name(std::string_view name) {
   for (const auto& c : kCases)
     if (c.name == name) return c;
   return std::nullopt;
+}
+
+SpectrumModel paper_case_model(const PaperCase& c, ModelKind kind) {
+  SpectrumModel m;
+  m.kind = kind;
+  m.olesen = c.olesen;
+  m.height_m = c.height_m;
+  m.mean_speed_ms = c.mean_speed_ms;
+  m.ustar_ms = friction_velocity(c.mean_speed_ms, c.height_m, c.roughness_m);
+  return m;
 }
 
 }  // namespace windlog::wind

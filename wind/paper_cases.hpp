@@ -26,4 +26,8 @@ struct PaperCase {
 std::span<const PaperCase> paper_cases();
 std::optional<PaperCase> paper_case_by_name(std::string_view name);
 
+// The case as a spectrum model: Table 3's Olesen parameters (or another family, e.g. the
+// lateral Kaimal model for v) at the case's z and U, with u* from Eq. 2 of U, z and z0.
+SpectrumModel paper_case_model(const PaperCase& c, ModelKind kind = ModelKind::kOlesen);
+
 }  // namespace windlog::wind

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "wind/paper_cases.hpp"
-#include "wind/profile.hpp"
 #include "wind/psd.hpp"
 #include "wind/spectral_test_support.hpp"
 #include "wind/synthesis.hpp"
@@ -44,14 +43,7 @@ constexpr double kLowcutHz = 0.1;          // the daemon's live low band sits be
 constexpr double kOctaveTolerance = 0.10;  // issue #2: a long stream keeps the PSD within 10 %
 
 SpectrumModel case1_u() {
-  const PaperCase c = *paper_case_by_name("case1");
-  SpectrumModel m;
-  m.kind = ModelKind::kOlesen;
-  m.olesen = c.olesen;
-  m.height_m = c.height_m;
-  m.mean_speed_ms = c.mean_speed_ms;
-  m.ustar_ms = friction_velocity(c.mean_speed_ms, c.height_m, c.roughness_m);
-  return m;
+  return paper_case_model(*paper_case_by_name("case1"));
 }
 
 SpectrumModel case1_v() {

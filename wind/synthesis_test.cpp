@@ -8,7 +8,6 @@
 
 #include "wind/lowband.hpp"
 #include "wind/paper_cases.hpp"
-#include "wind/profile.hpp"
 #include "wind/psd.hpp"
 #include "wind/spectral_test_support.hpp"
 
@@ -26,14 +25,7 @@ constexpr double kOctaveTolerance = 0.10;  // issue #2
 constexpr double kExactTolerance = 1e-10;
 
 SpectrumModel case_model(const char* name) {
-  const PaperCase c = *paper_case_by_name(name);
-  SpectrumModel m;
-  m.kind = ModelKind::kOlesen;
-  m.olesen = c.olesen;
-  m.height_m = c.height_m;
-  m.mean_speed_ms = c.mean_speed_ms;
-  m.ustar_ms = friction_velocity(c.mean_speed_ms, c.height_m, c.roughness_m);
-  return m;
+  return paper_case_model(*paper_case_by_name(name));
 }
 
 double population_variance(const std::vector<double>& x) {

@@ -163,12 +163,7 @@ Expected<std::unique_ptr<WindSource>, SourceError> make_preset_source(const std:
                                                                       double temp_c) {
   const auto pc = wind::paper_case_by_name(name);
   if (!pc) return unexpected(SourceError{"unknown preset '" + name + "' (case1, case2, case3)"});
-  wind::SpectrumModel model;
-  model.kind = wind::ModelKind::kOlesen;
-  model.olesen = pc->olesen;
-  model.height_m = pc->height_m;
-  model.mean_speed_ms = pc->mean_speed_ms;
-  model.ustar_ms = pc->table_ustar_ms;
+  const wind::SpectrumModel model = wind::paper_case_model(*pc);
   wind::SynthesisOptions opt;
   opt.samples = kPresetBlockSamples;
   opt.dt_s = 1.0 / rate_hz;
