@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "wind/spectral_test_support.hpp"
+
 namespace {
 
 const std::string kWindlog = WINDLOG_BINARY_DIR "/cli/windlog";
@@ -66,16 +68,7 @@ double mean(const std::vector<double>& x) {
   return s / static_cast<double>(x.size());
 }
 
-double correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  const double ma = mean(a), mb = mean(b);
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return sab / std::sqrt(saa * sbb);
-}
+using windlog::wind::testing::correlation;
 
 // The CSV rounds to 4 decimals; the mean of N of them is exact to that.
 constexpr double kMeanTolerance = 1e-3;

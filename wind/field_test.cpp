@@ -5,11 +5,11 @@
 
 #include <cmath>
 #include <complex>
-#include <numeric>
 #include <vector>
 
 #include "wind/lowband.hpp"
 #include "wind/paper_cases.hpp"
+#include "wind/spectral_test_support.hpp"
 #include "wind/synthesis.hpp"
 
 namespace windlog::wind {
@@ -68,18 +68,7 @@ std::vector<double> point_series(const std::vector<float>& c, std::size_t p) {
                              c.begin() + static_cast<std::ptrdiff_t>((p + 1) * kSamples));
 }
 
-double correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  const double n = static_cast<double>(a.size());
-  const double ma = std::accumulate(a.begin(), a.end(), 0.0) / n;
-  const double mb = std::accumulate(b.begin(), b.end(), 0.0) / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return sab / std::sqrt(saa * sbb);
-}
+using windlog::wind::testing::correlation;
 
 struct Step3Field {
   Field field;

@@ -12,6 +12,22 @@
 
 namespace windlog::wind::testing {
 
+// Pearson correlation coefficient of two equally long series.
+inline double correlation(std::span<const double> a, std::span<const double> b) {
+  const double n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i], mb += b[i];
+  ma /= n;
+  mb /= n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return sab / std::sqrt(saa * sbb);
+}
+
 struct OctaveBand {
   double low_hz = 0, high_hz = 0;  // [low, high)
   double measured = 0;             // sum of psd * df over the band's bins
