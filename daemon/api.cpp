@@ -159,17 +159,7 @@ std::optional<server::HttpResponse> StoreApi::get(std::string_view path,
 
 std::string spectrum_json(const wind::FitResult& fit, double height_m, int window_samples,
                           std::string_view source) {
-  const double U = fit.stats.mean_speed_ms;
-  const double ustar = fit.stats.ustar_ms;
-  auto model = [&](wind::ModelKind kind) {
-    wind::SpectrumModel m;
-    m.kind = kind;
-    m.olesen = fit.params;
-    m.height_m = height_m;
-    m.mean_speed_ms = U;
-    m.ustar_ms = ustar;
-    return m;
-  };
+  auto model = [&](wind::ModelKind kind) { return wind::fitted_model(fit, height_m, kind); };
   const auto& n = fit.binned.freq_hz;
   auto curve = [&](const wind::SpectrumModel& m) {
     json s = json::array();
@@ -178,8 +168,8 @@ std::string spectrum_json(const wind::FitResult& fit, double height_m, int windo
   };
   json out{{"window_samples", window_samples},
            {"height_m", height_m},
-           {"mean_speed_ms", U},
-           {"ustar_ms", ustar},
+           {"mean_speed_ms", fit.stats.mean_speed_ms},
+           {"ustar_ms", fit.stats.ustar_ms},
            {"sigma_ms", fit.stats.sigma_ms},
            {"source", source},
            {"converged", fit.converged},

@@ -47,11 +47,7 @@ LiveModel model_from_fit(const wind::FitResult& fit, const Config& c,
                          std::optional<std::int64_t> fit_id, std::int64_t window_end_ms,
                          int window_samples) {
   LiveModel m;
-  m.u.kind = wind::ModelKind::kOlesen;
-  m.u.olesen = fit.params;
-  m.u.height_m = c.height_m;
-  m.u.mean_speed_ms = fit.stats.mean_speed_ms;
-  m.u.ustar_ms = fit.stats.ustar_ms;
+  m.u = wind::fitted_model(fit, c.height_m);
   m.v = lateral(m.u);
   protocol::ModelInfo& i = m.info;
   i.is_default = false;

@@ -64,6 +64,16 @@ std::string_view fit_mode_name(FitMode mode) {
   return mode == FitMode::kPaper ? "paper" : "free";
 }
 
+SpectrumModel fitted_model(const FitResult& fit, double height_m, ModelKind kind) {
+  SpectrumModel m;
+  m.kind = kind;
+  m.olesen = fit.params;
+  m.height_m = height_m;
+  m.mean_speed_ms = fit.stats.mean_speed_ms;
+  m.ustar_ms = fit.stats.ustar_ms;
+  return m;
+}
+
 std::optional<FitMode> fit_mode_by_name(std::string_view name) {
   if (name == "free") return FitMode::kFree;
   if (name == "paper") return FitMode::kPaper;

@@ -115,4 +115,10 @@ class OlesenFitter {
 windlog::Expected<FitResult, FitError> fit_series(std::span<const double> speed_ms,
                                                   const FitOptions& opt);
 
+// The spectrum a fit describes, at sensor height height_m: the fitted Olesen parameters (used
+// when kind is kOlesen) with the window's own U and u*. Other kinds give the reference models
+// (Kaimal, Kolmogorov, ...) on the same site scale.
+SpectrumModel fitted_model(const FitResult& fit, double height_m,
+                           ModelKind kind = ModelKind::kOlesen);
+
 }  // namespace windlog::wind

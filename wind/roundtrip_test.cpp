@@ -99,9 +99,8 @@ TEST_P(RoundTrip, FitRecoversTheSynthesisSpectrumAndBeatsKaimal) {
     ASSERT_TRUE(synth.synthesize(table3, so, series).has_value());
     const auto r = fitter.fit(series);
     ASSERT_TRUE(r.has_value()) << c.name << " seed " << so.seed << ": " << r.error().message;
-    const double U = r->stats.mean_speed_ms, ustar = r->stats.ustar_ms;
-    const SpectrumModel fitted{ModelKind::kOlesen, r->params, c.height_m, U, ustar};
-    const SpectrumModel kaimal{ModelKind::kKaimalU, {}, c.height_m, U, ustar};
+    const SpectrumModel fitted = fitted_model(*r, c.height_m);
+    const SpectrumModel kaimal = fitted_model(*r, c.height_m, ModelKind::kKaimalU);
     const double e_fit = log_rms_fourier(fitted, *truth);
     const double e_kaimal = log_rms_fourier(kaimal, *truth);
     if (e_fit < e_kaimal) ++beats_kaimal;
