@@ -1,7 +1,5 @@
 #include "wind/fit.hpp"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,6 +12,7 @@
 #include "wind/fit_data.hpp"
 #include "wind/fit_model.hpp"
 #include "wind/fit_residuals.hpp"
+#include "wind/fit_solver.hpp"
 
 namespace windlog::wind {
 namespace {
@@ -42,6 +41,52 @@ double log_rms(const FitData& d, auto&& log10_model) {
     wsum += w;
   }
   return std::sqrt(ss / wsum);
+}
+
+struct BestStart {
+  std::array<double, 4> x{};  // (peak[0], peak[1], shape[0], shape[1]), solver variables
+  double cost = 0;
+  bool converged = false;
+  int iterations = 0;
+};
+
+// Multi-start: every start is run to convergence and the lowest final cost wins. On 180
+// synthetic Table 3 windows this 6-start grid found the same minimum (to 1e-2 in cost) as a
+// 49-start grid with restarts in 179 cases. Screening the starts with a few iterations and
+// polishing only the leaders missed the best basin in a quarter of them, and was dropped.
+// kParams == 2 (paper mode) pins the peak at peak_start. nullopt when no start ends finite.
+template <int kParams>
+std::optional<BestStart> solve_starts(const SpectrumResidual& spectrum,
+                                      const IntegralResidual* integral,
+                                      const std::array<double, 2>& peak_start, int& starts) {
+  fit_detail::FitProblem<kParams> problem{&spectrum, integral, peak_start};
+  const fit_detail::FitFunction<kParams> function(problem);
+  fit_detail::FitSolver<kParams> solver;
+  solver.options = fit_detail::fit_solver_options<kParams>(problem.NumResiduals());
+  std::optional<BestStart> best;
+  for (const auto& start : kStarts) {
+    const std::array<double, 2> shape = spectrum.tr.shape_internal(start[0], start[1]);
+    typename fit_detail::FitSolver<kParams>::Parameters x;
+    if constexpr (kParams == 4) {
+      x << peak_start[0], peak_start[1], shape[0], shape[1];
+    } else {
+      x << shape[0], shape[1];
+    }
+    const auto& summary = solver.Solve(function, &x);
+    ++starts;
+    if (!std::isfinite(summary.final_cost) || !x.allFinite()) continue;
+    if (best && !(summary.final_cost < best->cost)) continue;
+    best = BestStart{};
+    if constexpr (kParams == 4) {
+      best->x = {x[0], x[1], x[2], x[3]};
+    } else {
+      best->x = {peak_start[0], peak_start[1], x[0], x[1]};
+    }
+    best->cost = summary.final_cost;
+    best->converged = summary.status != fit_detail::FitSolver<kParams>::HIT_MAX_ITERATIONS;
+    best->iterations = summary.iterations;
+  }
+  return best;
 }
 
 windlog::Unexpected<FitError> fail(FitErrorCode code, std::string message) {
@@ -155,65 +200,27 @@ windlog::Expected<FitResult, FitError> OlesenFitter::fit(std::span<const double>
   tr.log_fm = {data.log_f.front() - kPeakBelowBand, data.log_f.back() + kPeakAboveBand};
   const std::array<double, 2> peak_start =
       tr.peak_internal(observed.log_f, observed.log10_G * std::numbers::ln10);
-  std::array<double, 2> peak = peak_start, shape{};
 
-  ceres::Problem problem;
-  auto* spectrum = new SpectrumResidual;
-  spectrum->tr = tr;
-  spectrum->log_f = data.log_f;
-  spectrum->log10_G = data.log10_G;
-  for (double sd : data.sd_dex) spectrum->inv_sd.push_back(1.0 / sd);
-  const int m = static_cast<int>(data.log_f.size());
-  problem.AddResidualBlock(
-      new ceres::AutoDiffCostFunction<SpectrumResidual, ceres::DYNAMIC, 2, 2>(spectrum, m), nullptr,
-      peak.data(), shape.data());
-  IntegralResidual* integral = nullptr;
-  if (opt_.integral_residual) {
-    integral = new IntegralResidual{tr, log_f_lo, log_f_hi, std::log10(res.variance_ratio_measured),
-                                    1.0 / opt_.integral_sigma_dex};
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<IntegralResidual, 1, 2, 2>(integral),
-                             nullptr, peak.data(), shape.data());
-  }
-  if (paper) problem.SetParameterBlockConstant(peak.data());
+  SpectrumResidual spectrum;
+  spectrum.tr = tr;
+  spectrum.log_f = data.log_f;
+  spectrum.log10_G = data.log10_G;
+  spectrum.inv_sd.reserve(data.sd_dex.size());
+  for (double sd : data.sd_dex) spectrum.inv_sd.push_back(1.0 / sd);
+  std::optional<IntegralResidual> integral;
+  if (opt_.integral_residual)
+    integral = IntegralResidual{tr, log_f_lo, log_f_hi, std::log10(res.variance_ratio_measured),
+                                1.0 / opt_.integral_sigma_dex};
+  const IntegralResidual* integral_ptr = integral ? &*integral : nullptr;
 
-  ceres::Solver::Options sopt;
-  sopt.linear_solver_type = ceres::DENSE_QR;
-  sopt.minimizer_type = ceres::TRUST_REGION;
-  sopt.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  sopt.max_num_iterations = 100;
-  // A relative cost change of 1e-8 is far below anything the data can distinguish.
-  sopt.function_tolerance = 1e-8;
-  sopt.gradient_tolerance = 1e-12;
-  sopt.parameter_tolerance = 1e-8;
-  sopt.logging_type = ceres::SILENT;
-  sopt.minimizer_progress_to_stdout = false;
-  sopt.num_threads = 1;
-
-  // Multi-start: every start is run to convergence and the lowest final cost wins. On 180
-  // synthetic Table 3 windows this 6-start grid found the same minimum (to 1e-2 in cost) as a
-  // 49-start grid with restarts in 179 cases. Screening the starts with a few iterations and
-  // polishing only the leaders missed the best basin in a quarter of them, and was dropped.
-  double best_cost = std::numeric_limits<double>::infinity();
-  std::array<double, 4> best{};
-  ceres::Solver::Summary summary;
-  for (const auto& start : kStarts) {
-    peak = peak_start;
-    shape = tr.shape_internal(start[0], start[1]);
-    ceres::Solve(sopt, &problem, &summary);
-    ++res.starts;
-    if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) continue;
-    if (summary.final_cost < best_cost) {
-      best_cost = summary.final_cost;
-      best = {peak[0], peak[1], shape[0], shape[1]};
-      res.converged = summary.termination_type == ceres::CONVERGENCE;
-      res.iterations = static_cast<int>(summary.iterations.size()) - 1;
-    }
-  }
-  if (!std::isfinite(best_cost))
-    return fail(FitErrorCode::kSolverFailed, "Ceres failed from every start");
-  res.cost = best_cost;
-  peak = {best[0], best[1]};
-  shape = {best[2], best[3]};
+  const std::optional<BestStart> best =
+      paper ? solve_starts<2>(spectrum, integral_ptr, peak_start, res.starts)
+            : solve_starts<4>(spectrum, integral_ptr, peak_start, res.starts);
+  if (!best) return fail(FitErrorCode::kSolverFailed, "the solver failed from every start");
+  res.cost = best->cost;
+  res.converged = best->converged;
+  res.iterations = best->iterations;
+  const std::array<double, 2> peak{best->x[0], best->x[1]}, shape{best->x[2], best->x[3]};
 
   const std::array<double, 4> th = tr.theta(peak.data(), shape.data());
   const auto o = fit_model::to_olesen(th[0], th[1], th[2], th[3]);
@@ -230,7 +237,7 @@ windlog::Expected<FitResult, FitError> OlesenFitter::fit(std::span<const double>
   res.logrms_kaimal =
       log_rms(data, [](double lf) { return std::log10(kaimal_u_normalised(std::exp(lf))); });
 
-  res.std_error = fit_detail::fit_standard_errors(*spectrum, integral, th, paper, best_cost);
+  res.std_error = fit_detail::fit_standard_errors(spectrum, integral_ptr, th, paper, res.cost);
   return res;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Fitting the Olesen spectrum (Eq. 9) to one window of longitudinal speed (paper Section 2.4,
 // Step 1). Pipeline: detrend -> periodogram -> log bins -> normalised n S / u*^2 against
-// f = n z / U -> weighted least squares in log10 space with Ceres.
+// f = n z / U -> weighted least squares in log10 space with Ceres' TinySolver
+// (Levenberg-Marquardt).
 //
 // Parametrisation (the same model family as A, B, alpha, beta, gamma):
 //   theta = (ln f_m, ln G_m, alpha, gamma), beta = (gamma + 2/3) / alpha  (criterion I, exact),
@@ -60,17 +61,17 @@ struct FitOptions {
 
 struct FitResult {
   WindowStats stats;
-  OlesenParams params;              // fitted A, B, alpha, beta, gamma; (I) holds exactly
-  OlesenParams std_error;           // 1-sigma from Ceres' covariance (delta method for A, B, beta);
-                                    // NaN where the covariance is rank deficient or not computable
-  double cost = 0;                  // final Ceres cost, 0.5 * sum of squared weighted residuals
-  bool converged = false;           // Ceres reported CONVERGENCE for the best start
-  int iterations = 0;               // iterations of the best start
-  int starts = 0;                   // multi-start runs tried
-  double fm = 0;                    // peak of the fitted model (olesen_peak), reduced frequency
-  double Gm = 0;                    // value of nS/u*^2 at the peak
-  double variance_ratio_exact = 0;  // sigma^2/u*^2 = exact Beta integral over f in (0, inf)
-  double variance_ratio_inband = 0;    // the model integral over the observed band [df, Nyquist]
+  OlesenParams params;               // fitted A, B, alpha, beta, gamma; (I) holds exactly
+  OlesenParams std_error;            // 1-sigma from (J^T J)^-1 (delta method for A, B, beta);
+                                     // NaN where the covariance is rank deficient or not computable
+  double cost = 0;                   // final cost, 0.5 * sum of squared weighted residuals
+  bool converged = false;            // the best start met a tolerance within 100 iterations
+  int iterations = 0;                // iterations of the best start
+  int starts = 0;                    // multi-start runs tried
+  double fm = 0;                     // peak of the fitted model (olesen_peak), reduced frequency
+  double Gm = 0;                     // value of nS/u*^2 at the peak
+  double variance_ratio_exact = 0;   // sigma^2/u*^2 = exact Beta integral over f in (0, inf)
+  double variance_ratio_inband = 0;  // the model integral over the observed band [df, Nyquist]
   double variance_ratio_measured = 0;  // measured sigma_u^2 / u*^2
   // RMS over bins of the log10 residual against the bias-corrected data, in dex, weighted like
   // the fit (1 / sd_dex^2 per bin, see above), for the fitted model and for Kaimal-Simiu (Eq. 8).
@@ -84,7 +85,7 @@ enum class FitErrorCode {
   kTooFewSamples,    // fewer than kMinFitSamples, or too few non-empty bins
   kNonPositiveMean,  // U <= 0: f and u* are undefined
   kNonFinite,        // NaN or infinity in the input
-  kSolverFailed,     // Ceres failed from every start
+  kSolverFailed,     // the solver ended non-finite from every start
   kInvalidOptions,   // height <= roughness, roughness <= 0, dt <= 0, ...
   kZeroVariance,     // constant series: no spectrum to fit
   kSizeMismatch,     // OlesenFitter::fit given a window of another length

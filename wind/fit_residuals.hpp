@@ -29,6 +29,11 @@ struct Bounded {
     const T e = exp(u);
     return T(lo) + T(hi - lo) * e / (T(1.0) + e);
   }
+  // d value / d u, for the closed-form Jacobian (wind/fit_solver.hpp).
+  double slope(double u) const {
+    const double q = u >= 0 ? 1.0 / (1.0 + std::exp(-u)) : std::exp(u) / (1.0 + std::exp(u));
+    return (hi - lo) * q * (1.0 - q);
+  }
   double internal(double v) const {
     const double x = std::clamp((v - lo) / (hi - lo), 1e-9, 1 - 1e-9);
     return std::log(x / (1 - x));
