@@ -3,10 +3,17 @@
 
 Run with /usr/bin/python3. It makes u (Olesen, paper case 1, scaled to sigma_u = 1.1 m/s over the
 field's own band, mean 3.81 m/s added) and v (Kaimal lateral, Eq. 11) at 64 points x 8192 samples
-at 60 Hz, vectorised over points: per-bin amplitudes from the model, Gaussian Fourier
-coefficients from numpy's default generator (PCG64 + ziggurat normals), one irfft over all points
-per component, float32 output. It prints one JSON object with the median CPU and wall time per
-field and, as a sanity check that the work is the real thing, the sample sigma of u.
+at 60 Hz, vectorised over points, as the C++ FieldGenerator does: the per-value amplitude tables
+are computed once for the model (the C++ caches them per model too), then every field draws
+Gaussian Fourier coefficients from numpy's default generator (PCG64 + ziggurat normals), scales
+them, puts the mean in the DC bin and runs one inverse real FFT over all points per component.
+
+--variant float32 (the default, and the faster one on this machine): float32 normals
+(standard_normal(dtype=float32)) and scipy.fft.irfft on complex64 with workers=1, so the
+transform is single precision like the C++ fftwf path. --variant float64: float64 normals and
+numpy.fft.irfft (numpy's FFT always computes in double), then a cast to float32.
+It prints one JSON object with the median CPU and wall time per field and, as a sanity check
+that the work is the real thing, the sample sigma of u and v.
 """
 
 import argparse
@@ -41,7 +48,9 @@ def bin_amplitudes(g_of_f, ustar, n_hz, df):
     return amp
 
 
-def field(rng):
+def tables(dtype):
+    """Per-value scales of (re, im) of every bin for u and v, times N (irfft divides by N): the
+    DC pair and the Nyquist imaginary part are 0; the DC real part is set to the mean later."""
     bins = SAMPLES // 2 + 1
     df = 1.0 / (SAMPLES * DT_S)
     n_hz = np.arange(bins) * df
@@ -51,33 +60,61 @@ def field(rng):
     ustar_u = SIGMA_U_MS / math.sqrt(float(np.sum(unit * df)))
     out = []
     for g, us, mean in ((olesen_g, ustar_u, MEAN_MS), (kaimal_v_g, ustar, 0.0)):
-        amp = bin_amplitudes(g, us, n_hz, df) * SAMPLES  # irfft divides by N
-        z = rng.standard_normal((POINTS, 2 * bins)).view(np.complex128)
-        z *= amp
-        z[:, 0] = 0.0
-        z[:, -1] = z[:, -1].real
-        x = np.fft.irfft(z, n=SAMPLES, axis=1)
-        x += mean
-        out.append(x.astype(np.float32))
+        scale = np.repeat(bin_amplitudes(g, us, n_hz, df) * SAMPLES, 2)
+        scale[-1] = 0.0
+        out.append((scale.astype(dtype), mean * SAMPLES))
+    return out
+
+
+def field_float32(rng, tabs, irfft):
+    out = []
+    for scale, dc in tabs:
+        z = rng.standard_normal((POINTS, scale.size), dtype=np.float32)
+        z *= scale
+        z[:, 0] = dc
+        out.append(irfft(z.view(np.complex64), n=SAMPLES, axis=1, workers=1))
+    return out
+
+
+def field_float64(rng, tabs):
+    out = []
+    for scale, dc in tabs:
+        z = rng.standard_normal((POINTS, scale.size))
+        z *= scale
+        z[:, 0] = dc
+        out.append(np.fft.irfft(z.view(np.complex128), n=SAMPLES, axis=1).astype(np.float32))
     return out
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repetitions", type=int, default=20)
+    ap.add_argument("--variant", choices=("float32", "float64"), default="float32")
     args = ap.parse_args()
     rng = np.random.default_rng(1)
-    u, v = field(rng)  # warm-up, and the sanity check below
+    if args.variant == "float32":
+        import scipy
+        import scipy.fft
+        tabs = tables(np.float32)
+        make = lambda: field_float32(rng, tabs, scipy.fft.irfft)  # noqa: E731
+        fft = f"scipy.fft.irfft complex64 workers=1 (scipy {scipy.__version__})"
+    else:
+        tabs = tables(np.float64)
+        make = lambda: field_float64(rng, tabs)  # noqa: E731
+        fft = "numpy.fft.irfft complex128"
+    u, v = make()  # warm-up, and the sanity check below
+    assert u.dtype == np.float32 and v.dtype == np.float32
     cpu, wall = [], []
     for _ in range(max(1, args.repetitions)):
         c0, w0 = time.process_time(), time.perf_counter()
-        field(rng)
+        make()
         cpu.append(time.process_time() - c0)
         wall.append(time.perf_counter() - w0)
-    json.dump({"tool": "baseline_field.py", "numpy": np.__version__, "points": POINTS,
-               "samples": SAMPLES, "repetitions": len(cpu),
+    json.dump({"tool": "baseline_field.py", "numpy": np.__version__, "variant": args.variant,
+               "fft": fft, "points": POINTS, "samples": SAMPLES, "repetitions": len(cpu),
                "cpu_s_per_field": float(np.median(cpu)),
                "wall_s_per_field": float(np.median(wall)),
+               "u_mean_ms": float(np.mean(u)),
                "u_sigma_ms": float(np.sqrt(np.mean(np.var(u, axis=1)))),
                "v_sigma_ms": float(np.sqrt(np.mean(np.var(v, axis=1))))}, sys.stdout, indent=1)
     sys.stdout.write("\n")

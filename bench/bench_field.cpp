@@ -1,13 +1,13 @@
 // Field synthesis against the FFT limit (issue #7): BM_Field64x8192 makes u and v at 64 points x
 // 8192 samples (random numbers, spectrum weights, transforms and float output included);
-// BM_FftwOnly64x8192 runs only the same 128 transforms with the same plan type the field uses
-// (one FFTW_ESTIMATE c2r plan of 8192 points, executed once per point and component on one
-// cache-resident buffer pair, as FieldGenerator does), so the ratio of the two medians is the
-// overhead over the transform-only time. Target: <= 1.5x.
+// BM_FftwOnly64x8192 runs only the same 128 transforms of the same kind the field uses (one
+// single-precision fftwf c2r plan of 8192 points, FFTW_MEASURE, executed once per point and
+// component), on one cache-resident buffer pair, so the ratio of the two medians is the
+// field's overhead over the transform-only time. Target: <= 1.5x.
+// The *Estimate pair repeats both with FFTW_ESTIMATE plans (each forgets FFTW's wisdom first,
+// so it really gets the estimated plan): slower transforms, hence a smaller ratio.
 #include <benchmark/benchmark.h>
 #include <fftw3.h>
-
-#include <complex>
 
 #include "wind/field.hpp"
 #include "wind/models.hpp"
@@ -22,9 +22,9 @@ windlog::wind::SpectrumModel case1_model(windlog::wind::ModelKind kind) {
   return windlog::wind::paper_case_model(*windlog::wind::paper_case_by_name("case1"), kind);
 }
 
-void BM_Field64x8192(benchmark::State& state) {
+void field(benchmark::State& state, windlog::wind::FftPlanning planning) {
   using namespace windlog::wind;
-  auto gen = FieldGenerator::create(kPoints, kSamples);
+  auto gen = FieldGenerator::create(kPoints, kSamples, planning);
   if (!gen) {
     state.SkipWithError(gen.error().message.c_str());
     return;
@@ -49,28 +49,49 @@ void BM_Field64x8192(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(2 * kPoints * kSamples));
 }
-BENCHMARK(BM_Field64x8192)->Unit(benchmark::kMillisecond);
 
-void BM_FftwOnly64x8192(benchmark::State& state) {
+void fftw_only(benchmark::State& state, unsigned flags) {
   const std::size_t bins = kSamples / 2 + 1;
-  auto* spectrum = fftw_alloc_complex(bins);
-  double* series = fftw_alloc_real(kSamples);
-  fftw_plan plan =
-      fftw_plan_dft_c2r_1d(static_cast<int>(kSamples), spectrum, series, FFTW_ESTIMATE);
+  fftwf_complex* spectrum = fftwf_alloc_complex(bins);
+  float* series = fftwf_alloc_real(kSamples);
+  fftwf_plan plan = fftwf_plan_dft_c2r_1d(static_cast<int>(kSamples), spectrum, series, flags);
   // Zeros stay zeros through the destroyed-input c2r, so every run sees the same finite data.
-  for (std::size_t i = 0; i < bins; ++i) spectrum[i][0] = spectrum[i][1] = 0.0;
+  for (std::size_t i = 0; i < bins; ++i) spectrum[i][0] = spectrum[i][1] = 0.0f;
   for (auto _ : state) {
     for (std::size_t p = 0; p < 2 * kPoints; ++p) {  // u and v at every point
-      fftw_execute(plan);
+      fftwf_execute(plan);
       benchmark::DoNotOptimize(series);
     }
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(2 * kPoints * kSamples));
-  fftw_destroy_plan(plan);
-  fftw_free(spectrum);
-  fftw_free(series);
+  fftwf_destroy_plan(plan);
+  fftwf_free(spectrum);
+  fftwf_free(series);
+}
+
+// FFTW_MEASURE: the field plans first and the reference then gets the same algorithm from
+// FFTW's in-process wisdom.
+void BM_Field64x8192(benchmark::State& state) {
+  field(state, windlog::wind::FftPlanning::kMeasure);
+}
+BENCHMARK(BM_Field64x8192)->Unit(benchmark::kMillisecond);
+
+void BM_FftwOnly64x8192(benchmark::State& state) {
+  fftw_only(state, FFTW_MEASURE);
 }
 BENCHMARK(BM_FftwOnly64x8192)->Unit(benchmark::kMillisecond);
+
+void BM_Field64x8192Estimate(benchmark::State& state) {
+  fftwf_forget_wisdom();
+  field(state, windlog::wind::FftPlanning::kEstimate);
+}
+BENCHMARK(BM_Field64x8192Estimate)->Unit(benchmark::kMillisecond);
+
+void BM_FftwOnly64x8192Estimate(benchmark::State& state) {
+  fftwf_forget_wisdom();
+  fftw_only(state, FFTW_ESTIMATE);
+}
+BENCHMARK(BM_FftwOnly64x8192Estimate)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -2,8 +2,8 @@
 
 #include <fftw3.h>
 
+#include <algorithm>
 #include <cmath>
-#include <complex>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -17,26 +17,6 @@ namespace windlog::wind {
 
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
-// The baseline x86-64 ISA converts two doubles per instruction; these clones do 8 or 16. Each
-// element is one IEEE addition and one rounding to float, so every clone gives the same bits.
-#define WINDLOG_FIELD_CLONES __attribute__((target_clones("default", "avx2", "avx512f")))
-#else
-#define WINDLOG_FIELD_CLONES
-#endif
-
-// dst[k] = float(src[k] + offset[k] + mean), offset optional (nullptr).
-WINDLOG_FIELD_CLONES
-void to_float(const double* __restrict src, const double* __restrict offset, double mean,
-              float* __restrict dst, std::size_t n) {
-  if (offset == nullptr) {
-    for (std::size_t k = 0; k < n; ++k) dst[k] = static_cast<float>(src[k] + mean);
-  } else {
-    for (std::size_t k = 0; k < n; ++k) dst[k] = static_cast<float>(src[k] + offset[k] + mean);
-  }
-}
-
 bool same_model(const SpectrumModel& a, const SpectrumModel& b) {
   return a.kind == b.kind && a.olesen.A == b.olesen.A && a.olesen.B == b.olesen.B &&
          a.olesen.alpha == b.olesen.alpha && a.olesen.beta == b.olesen.beta &&
@@ -44,36 +24,62 @@ bool same_model(const SpectrumModel& a, const SpectrumModel& b) {
          a.mean_speed_ms == b.mean_speed_ms && a.ustar_ms == b.ustar_ms;
 }
 
-// Per-bin amplitudes of one component, recomputed only when the model or grid changes: a
-// regenerated field with the same model (the common case) skips the ~25k pow() calls.
+// The per-value scale of one component's spectrum, as the fftwf input holds it (re, im of bins
+// 0 .. N/2): scale[2k] = scale[2k+1] = bin_amplitudes()[k], except that DC and the Nyquist
+// imaginary part get 0. Recomputed only when the model or
+// grid changes: a regenerated field with the same model (the common case) skips the ~25k pow()
+// calls of bin_amplitudes().
 struct AmplitudeCache {
+  std::vector<float> scale;
   std::vector<double> amp;
   SpectrumModel model{};
   double dt_s = 0.0, lowcut_hz = -1.0;
 
-  const std::vector<double>& get(const SpectrumModel& m, std::size_t samples, double dt,
-                                 double lowcut) {
+  std::span<const float> get(const SpectrumModel& m, std::size_t samples, double dt,
+                             double lowcut) {
     if (!(dt_s == dt && lowcut_hz == lowcut && same_model(model, m))) {
-      amp.resize(samples / 2 + 1);
+      const std::size_t bins = samples / 2 + 1;
+      amp.resize(bins);
       bin_amplitudes(m, samples, dt, lowcut, amp);
+      scale.resize(2 * bins);
+      for (std::size_t k = 0; k < bins; ++k)
+        scale[2 * k] = scale[2 * k + 1] = static_cast<float>(amp[k]);
+      scale[0] = scale[1] = 0.0f;
+      scale[2 * bins - 1] = 0.0f;
       model = m;
       dt_s = dt;
       lowcut_hz = lowcut;
     }
-    return amp;
+    return scale;
   }
 };
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
+#define WINDLOG_FIELD_CLONES __attribute__((target_clones("default", "avx2", "avx512f")))
+#else
+#define WINDLOG_FIELD_CLONES
+#endif
+
+// dst[k] += add[k]: one IEEE addition per element, so every clone gives the same bits.
+WINDLOG_FIELD_CLONES
+void add_in_place(float* __restrict dst, const float* __restrict add, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) dst[k] += add[k];
+}
 
 }  // namespace
 
 struct FieldGenerator::Impl {
   std::size_t points = 0, samples = 0, bins = 0;
-  // One c2r plan, executed point by point: normals, weights, transform and float conversion of
-  // a point all stay in L2, which measured faster than one plan_many over all points.
-  fftw_plan plan = nullptr;
-  std::complex<double>* spectrum = nullptr;  // one point's bins
-  double* series = nullptr;                  // one point's samples
+  // One c2r plan, executed point by point with fftwf_execute_dft_c2r into the point's row of the
+  // Field: normals, transform and output of a point stay in L1/L2, which measured faster than
+  // one plan_many over all points.
+  fftwf_plan plan = nullptr;
+  fftwf_complex* spectrum = nullptr;  // one point's bins
+  float* series = nullptr;            // planning buffer; the output when a row's alignment differs
+  int series_alignment = 0;           // fftwf_alignment_of(series)
   AmplitudeCache cache_u, cache_v;
+  std::vector<float> low_band;  // the last call's low band, rounded to float
   // The last sigma scaling of u (a sum over every bin): reused while its inputs are unchanged.
   struct {
     bool valid = false;
@@ -98,25 +104,36 @@ struct FieldGenerator::Impl {
   ~Impl() {
     if (plan) {
       const std::lock_guard lock(fftw_planner_mutex());
-      fftw_destroy_plan(plan);
+      fftwf_destroy_plan(plan);
     }
-    fftw_free(spectrum);
-    fftw_free(series);
+    fftwf_free(spectrum);
+    fftwf_free(series);
   }
 
-  // Point p's series of one component (stream 2p + component) into `series`.
-  void synthesize_point(std::span<const double> amplitude, std::uint64_t seed, std::size_t p,
-                        std::uint64_t component) {
-    NormalGenerator normals = NormalGenerator::for_stream(seed, 2 * p + component);
-    Rng unused_phases(0);
-    detail::fill_coefficients(amplitude, CoefficientMode::kGaussian, normals, unused_phases,
-                              spectrum);
-    fftw_execute(plan);
+  // Point p's series of one component (stream 2p + component), plus `dc` in every sample, into
+  // `row` (samples values).
+  void synthesize_point(std::span<const float> scale, std::uint64_t seed, std::size_t p,
+                        std::uint64_t component, float dc, float* row) {
+    auto normals = FloatNormalGenerator::for_stream(seed, 2 * p + component);
+    float* coefficients = reinterpret_cast<float*>(spectrum);
+    // Bins 1 .. N/2 take N draws: bin k uses draws 2k-2 (re) and 2k-1 (im), the Nyquist
+    // imaginary draw scaled to zero. N is a whole number of generator blocks for the usual
+    // power-of-two lengths, so nothing is drawn in vain.
+    normals.fill_scaled(std::span<float>(coefficients + 2, samples), scale.subspan(2));
+    coefficients[0] = dc;  // c2r adds X_0 to every sample (unnormalised)
+    coefficients[1] = 0.0f;
+    if (fftwf_alignment_of(row) == series_alignment) {
+      fftwf_execute_dft_c2r(plan, spectrum, row);
+    } else {
+      fftwf_execute(plan);
+      std::copy_n(series, samples, row);
+    }
   }
 };
 
 Expected<FieldGenerator, SynthesisError> FieldGenerator::create(std::size_t points,
-                                                                std::size_t samples) {
+                                                                std::size_t samples,
+                                                                FftPlanning planning) {
   if (auto ok = detail::check_grid(samples, 1.0, "FieldGenerator"); !ok)
     return unexpected(ok.error());
   if (points == 0) {
@@ -127,13 +144,24 @@ Expected<FieldGenerator, SynthesisError> FieldGenerator::create(std::size_t poin
   impl->points = points;
   impl->samples = samples;
   impl->bins = samples / 2 + 1;
-  impl->spectrum = reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(impl->bins));
-  impl->series = fftw_alloc_real(samples);
+  impl->spectrum = fftwf_alloc_complex(impl->bins);
+  impl->series = fftwf_alloc_real(samples);
+  if (impl->spectrum == nullptr || impl->series == nullptr) {
+    return unexpected(SynthesisError{
+        SynthesisErrc::kInvalidLength,
+        "FieldGenerator: cannot allocate " + std::to_string(samples) + "-sample buffers"});
+  }
+  impl->series_alignment = fftwf_alignment_of(impl->series);
   {
     const std::lock_guard lock(fftw_planner_mutex());
-    impl->plan = fftw_plan_dft_c2r_1d(static_cast<int>(samples),
-                                      reinterpret_cast<fftw_complex*>(impl->spectrum), impl->series,
-                                      FFTW_ESTIMATE);
+    impl->plan =
+        fftwf_plan_dft_c2r_1d(static_cast<int>(samples), impl->spectrum, impl->series,
+                              planning == FftPlanning::kMeasure ? FFTW_MEASURE : FFTW_ESTIMATE);
+  }
+  if (impl->plan == nullptr) {
+    return unexpected(
+        SynthesisError{SynthesisErrc::kInvalidLength,
+                       "FieldGenerator: FFTW cannot plan " + std::to_string(samples) + " samples"});
   }
   return FieldGenerator(std::move(impl));
 }
@@ -170,8 +198,10 @@ Expected<void, SynthesisError> FieldGenerator::generate(const SpectrumModel& u_m
   auto u_scaled = g.scaled_u(u_model, opt);
   if (!u_scaled) return unexpected(u_scaled.error());
 
-  const std::vector<double>& amp_u = g.cache_u.get(*u_scaled, g.samples, opt.dt_s, opt.lowcut_hz);
-  const std::vector<double>& amp_v = g.cache_v.get(v_model, g.samples, opt.dt_s, 0.0);
+  const std::span<const float> scale_u =
+      g.cache_u.get(*u_scaled, g.samples, opt.dt_s, opt.lowcut_hz);
+  const std::span<const float> scale_v = g.cache_v.get(v_model, g.samples, opt.dt_s, 0.0);
+  g.low_band.assign(low_band.begin(), low_band.end());  // double -> float, once per call
 
   out.points = g.points;
   out.samples = g.samples;
@@ -181,13 +211,13 @@ Expected<void, SynthesisError> FieldGenerator::generate(const SpectrumModel& u_m
   out.u.resize(g.points * g.samples);
   out.v.resize(g.points * g.samples);
 
-  const double mean = out.mean_speed_ms;
+  const auto mean = static_cast<float>(out.mean_speed_ms);
   const std::size_t n = g.samples;
   for (std::size_t p = 0; p < g.points; ++p) {
-    g.synthesize_point(amp_u, opt.seed, p, 0);
-    to_float(g.series, low_band.empty() ? nullptr : low_band.data(), mean, out.u.data() + p * n, n);
-    g.synthesize_point(amp_v, opt.seed, p, 1);
-    to_float(g.series, nullptr, 0.0, out.v.data() + p * n, n);
+    float* u_row = out.u.data() + p * n;
+    g.synthesize_point(scale_u, opt.seed, p, 0, mean, u_row);
+    if (!g.low_band.empty()) add_in_place(u_row, g.low_band.data(), n);
+    g.synthesize_point(scale_v, opt.seed, p, 1, 0.0f, out.v.data() + p * n);
   }
   return {};
 }
@@ -196,7 +226,7 @@ Expected<Field, SynthesisError> synthesize_field(const SpectrumModel& u_model,
                                                  const SpectrumModel& v_model,
                                                  const FieldOptions& opt,
                                                  std::span<const double> low_band) {
-  auto gen = FieldGenerator::create(opt.points, opt.samples);
+  auto gen = FieldGenerator::create(opt.points, opt.samples, FftPlanning::kEstimate);
   if (!gen) return unexpected(gen.error());
   Field field;
   if (auto ok = gen->generate(u_model, v_model, opt, low_band, field); !ok)

@@ -3,9 +3,12 @@
 // N-sample series of longitudinal u (the fitted model, Eq. 10) and lateral v (Kaimal, Eq. 11),
 // with Step 3's low band shared by every point. Taylor sampling is in wind/taylor.hpp.
 //
-// Point p's series depend only on (seed, p): NormalGenerator::for_stream(seed, 2p) for u
-// and 2p+1 for v (wind/rng.hpp).
-// One FFTW c2r plan runs point by point, so each point's whole pipeline stays in cache.
+// Point p's series depend only on (seed, p): FloatNormalGenerator::for_stream(seed, 2p) for u
+// and 2p+1 for v (wind/rng.hpp), whose draws 2k-2 and 2k-1 are Re and Im of bin k = 1 .. N/2.
+// Single precision throughout (the output is float): float amplitudes, float normals scaled
+// straight into the fftwf input, the mean in the DC bin, and one fftwf c2r plan run point by
+// point that writes each point's series directly into the Field, so a point's whole pipeline
+// stays in cache and nothing is converted or copied afterwards.
 
 #include <cstddef>
 #include <cstdint>
@@ -51,11 +54,24 @@ struct Field {
   float v_at(std::size_t point, std::size_t k) const { return v[point * samples + k]; }
 };
 
-// Reusable generator (plan and buffers made once) for a fixed (points, samples).
-// Thread-compatible.
+// How FieldGenerator plans its transform.
+enum class FftPlanning {
+  // FFTW_MEASURE: times candidate algorithms once (tens of ms for 8192 points; FFTW's in-process
+  // wisdom makes later generators of the same size plan instantly). About 1.5x faster
+  // transforms than kEstimate on x86-64; the chosen algorithm, and so the last bits of the
+  // output, may differ between processes.
+  kMeasure,
+  // FFTW_ESTIMATE: no timing, for one-shot use. Reproducible between processes on one machine
+  // unless the process already holds wisdom for the size (then FFTW uses it).
+  kEstimate,
+};
+
+// Reusable generator (plan, buffers and amplitude tables made once) for a fixed
+// (points, samples). Thread-compatible; planning locks fftw_planner_mutex() (wind/psd.hpp).
 class FieldGenerator {
  public:
-  static Expected<FieldGenerator, SynthesisError> create(std::size_t points, std::size_t samples);
+  static Expected<FieldGenerator, SynthesisError> create(
+      std::size_t points, std::size_t samples, FftPlanning planning = FftPlanning::kMeasure);
   ~FieldGenerator();
   FieldGenerator(FieldGenerator&&) noexcept;
   FieldGenerator& operator=(FieldGenerator&&) noexcept;
@@ -76,7 +92,7 @@ class FieldGenerator {
   std::unique_ptr<Impl> impl_;
 };
 
-// One-shot wrapper around FieldGenerator.
+// One-shot wrapper around FieldGenerator (FftPlanning::kEstimate).
 Expected<Field, SynthesisError> synthesize_field(const SpectrumModel& u_model,
                                                  const SpectrumModel& v_model,
                                                  const FieldOptions& opt,

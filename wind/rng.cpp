@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "wind/rng_ziggurat.hpp"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -17,69 +19,20 @@ constexpr std::uint64_t rotl(std::uint64_t x, int k) {
   return (x << k) | (x >> (64 - k));
 }
 
-// 256-layer Ziggurat tables (Marsaglia and Tsang 2000's constants, Doornik 2005's layout).
-// x[i] are the layer edges, r[i] = x[i+1]/x[i] the fraction of layer i that lies wholly under
-// the density (the fast path). 256 rather than 128 layers: the slow path (an exp per draw)
-// drops from ~1.2 % to ~0.7 % of draws.
+// The double Ziggurat: 256 layers (Marsaglia and Tsang 2000's constants). 256 rather than 128
+// layers: fewer draws miss the fast path, whose misses cost an exp each.
 constexpr int kLayers = 256;
 constexpr double kTailStart = 3.6541528853610088;  // R: start of the tail
 constexpr double kLayerArea = 4.92867323399e-3;    // V: area of every layer
-constexpr double kTwoPow53Inv = 1.0 / 9007199254740992.0;
-
-struct ZigguratTables {
-  std::array<double, kLayers + 1> x{};
-  std::array<double, kLayers> r{};
-  std::array<double, kLayers + 1> f{};  // f[i] = exp(-x[i]^2 / 2), the density at the edges
-  ZigguratTables() {
-    double density = std::exp(-0.5 * kTailStart * kTailStart);
-    x[0] = kLayerArea / density;
-    x[1] = kTailStart;
-    x[kLayers] = 0.0;
-    for (int i = 2; i < kLayers; ++i) {
-      x[i] = std::sqrt(-2.0 * std::log(kLayerArea / x[i - 1] + density));
-      density = std::exp(-0.5 * x[i] * x[i]);
-    }
-    for (int i = 0; i < kLayers; ++i) r[i] = x[i + 1] / x[i];
-    for (int i = 0; i <= kLayers; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
-  }
-};
+using detail::kTwoPow53Inv;
+using ZigguratTables = detail::ZigguratTables<kLayers>;
 
 const ZigguratTables& tables() {
-  static const ZigguratTables t;
+  static const ZigguratTables t(kTailStart, kLayerArea);
   return t;
 }
 
-// The Ziggurat's slow path for a draw that missed the fast path: the edge of layer i (or the
-// tail for i = 0), with restarts drawn from `rng`.
-double ziggurat_slow(const ZigguratTables& t, int i, double u, Rng& rng) {
-  for (;;) {
-    if (i == 0) {
-      // Tail beyond R (Marsaglia 1964).
-      double xt = 0.0, yt = 0.0;
-      do {
-        xt = std::log(rng.uniform_open01()) / kTailStart;
-        yt = std::log(rng.uniform_open01());
-      } while (-2.0 * yt < xt * xt);
-      return u < 0 ? xt - kTailStart : kTailStart - xt;
-    }
-    // The wedge between x[i+1] and x[i]: accept under the density, a uniform height between the
-    // layer's edge densities f[i] < f[i+1]. The chord between the layer's corners lies below
-    // the density where it is concave (|x| <= 1) and above it where it is convex (|x| >= 1), so
-    // comparing against the chord settles most draws without an exp.
-    const double x = u * t.x[i];
-    const double h = rng.uniform01();
-    const double chord = (t.x[i] - std::fabs(x)) / (t.x[i] - t.x[i + 1]);  // y < chord <=> h < it
-    if (t.x[i] <= 1.0 && h < chord) return x;
-    const bool convex = t.x[i + 1] >= 1.0;
-    if (!(convex && h >= chord) && t.f[i] + h * (t.f[i + 1] - t.f[i]) < std::exp(-0.5 * x * x))
-      return x;
-    // Rejected: a fresh draw, which may itself take the fast path.
-    const std::uint64_t bits = rng.next_u64();
-    i = static_cast<int>(bits & (kLayers - 1));
-    u = 2.0 * ((static_cast<double>(bits >> 11) + 0.5) * kTwoPow53Inv) - 1.0;
-    if (std::fabs(u) < t.r[i]) return u * t.x[i];
-  }
-}
+using detail::ziggurat_slow;
 
 // u in [-1, 1) from the top 52 bits, by filling a double's mantissa: [2, 4) - 3. Vectorises
 // without 64-bit integer-to-double conversion instructions.
@@ -101,13 +54,15 @@ Rng::Rng(std::uint64_t seed) {
   for (auto& word : s_) word = splitmix64(sm);
 }
 
-Rng Rng::for_stream(std::uint64_t seed, std::uint64_t stream) {
-  // Hash (seed, stream) to one 64-bit seed; splitmix64's output is a bijection of its state, so
-  // distinct streams of one seed get distinct, decorrelated states.
+std::uint64_t detail::stream_seed(std::uint64_t seed, std::uint64_t stream) {
   std::uint64_t sm = seed;
   const std::uint64_t a = splitmix64(sm);
   std::uint64_t mix = a ^ (stream * 0xd1b54a32d192ed03ULL + 0x8cb92ba72f3d8dd7ULL);
-  return Rng(splitmix64(mix));
+  return splitmix64(mix);
+}
+
+Rng Rng::for_stream(std::uint64_t seed, std::uint64_t stream) {
+  return Rng(detail::stream_seed(seed, stream));
 }
 
 std::uint64_t Rng::next_u64() {
@@ -156,10 +111,7 @@ NormalGenerator::NormalGenerator(std::uint64_t seed, Path path)
 }
 
 NormalGenerator NormalGenerator::for_stream(std::uint64_t seed, std::uint64_t stream, Path path) {
-  std::uint64_t sm = seed;
-  const std::uint64_t a = splitmix64(sm);
-  std::uint64_t mix = a ^ (stream * 0xd1b54a32d192ed03ULL + 0x8cb92ba72f3d8dd7ULL);
-  return NormalGenerator(splitmix64(mix), path);
+  return NormalGenerator(detail::stream_seed(seed, stream), path);
 }
 
 namespace {
@@ -294,7 +246,7 @@ void NormalGenerator::generate_block(double* dst) {
   alignas(64) std::uint64_t bits[kBlock];
   alignas(64) std::uint8_t reject[kBlock / kLanes];
   fast_block(state_, t.x.data(), t.r.data(), bits, dst, reject);
-  // About 3 of 256 values need the slow path, finished in order from the scalar stream.
+  // About 4 of 256 values (1 - mean r = 1.5 %) need the slow path, finished in order.
   for (std::size_t w = 0; w < kBlock / kLanes; ++w) {
     for (unsigned m = reject[w]; m != 0; m &= m - 1) {
       const std::size_t j = w * kLanes + static_cast<std::size_t>(std::countr_zero(m));

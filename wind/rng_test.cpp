@@ -160,5 +160,96 @@ TEST(NormalGenerator, ScaledPairFillEqualsFillThenScale) {
   EXPECT_EQ(a, b);
 }
 
+std::vector<double> to_double(const std::vector<float>& x) {
+  return std::vector<double>(x.begin(), x.end());
+}
+
+TEST(FloatNormalGenerator, BulkNormalsAreStandardNormal) {
+  FloatNormalGenerator g(12);
+  std::vector<float> x(2 * kMomentSamples);
+  g.fill(x);
+  // The tail beyond this Ziggurat's base strip (R = 4.216 with 2048 layers) is populated at the
+  // right rate too: ~70 expected values of 4.2 M.
+  const auto tail = std::count_if(x.begin(), x.end(), [](float v) { return std::fabs(v) > 4.3f; });
+  const double expected_tail = static_cast<double>(x.size()) * 2.0 * (1.0 - normal_cdf(4.3));
+  EXPECT_NEAR(static_cast<double>(tail), expected_tail, kSigmas * std::sqrt(expected_tail));
+  expect_standard_normal(to_double(x));
+}
+
+TEST(FloatNormalGenerator, SimdPathIsBitIdenticalToPortablePath) {
+  std::vector<float> scale(100000);
+  for (std::size_t j = 0; j < scale.size(); ++j) scale[j] = 0.25f + 1e-5f * static_cast<float>(j);
+  for (bool scaled : {false, true}) {
+    FloatNormalGenerator fast(5), portable(5, NormalGenerator::Path::kPortable);
+    std::vector<float> a(100000), b(100000);
+    if (scaled) {
+      fast.fill_scaled(a, scale);
+      portable.fill_scaled(b, scale);
+    } else {
+      fast.fill(a);
+      portable.fill(b);
+    }
+    EXPECT_EQ(a, b) << "scaled " << scaled;
+  }
+}
+
+TEST(FloatNormalGenerator, OutputDoesNotDependOnHowFillIsChunked) {
+  FloatNormalGenerator whole(9), pieces(9);
+  std::vector<float> a(5000), b(5000);
+  whole.fill(a);
+  const std::size_t chunks[] = {1, 7, 255, 256, 257, 1000, 3224};
+  std::size_t at = 0;
+  for (std::size_t c : chunks) {
+    pieces.fill(std::span<float>(b).subspan(at, c));
+    at += c;
+  }
+  ASSERT_EQ(at, b.size());
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(whole.next(), pieces.next());
+}
+
+TEST(FloatNormalGenerator, ScaledFillEqualsFillThenScale) {
+  std::vector<float> scale(5200);
+  for (std::size_t j = 0; j < scale.size(); ++j) scale[j] = 0.5f + 0.001f * static_cast<float>(j);
+  FloatNormalGenerator plain(21), scaled(21);
+  // Three values first, so the scaled call starts mid-block (buffered values, then whole
+  // blocks scaled on the way, then a buffered tail).
+  std::vector<float> head_a(3), head_b(3), a(5197), b(5197);
+  plain.fill(head_a);
+  scaled.fill(head_b);
+  plain.fill(a);
+  for (std::size_t j = 0; j < a.size(); ++j) a[j] *= scale[j];
+  scaled.fill_scaled(b, scale);
+  EXPECT_EQ(head_a, head_b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(FloatNormalGenerator, StreamsAndSeedsDifferAndAreUncorrelated) {
+  auto a = FloatNormalGenerator::for_stream(1, 0), b = FloatNormalGenerator::for_stream(1, 1);
+  auto c = FloatNormalGenerator::for_stream(2, 0), a2 = FloatNormalGenerator::for_stream(1, 0);
+  std::vector<float> xa(256), xb(256), xc(256), xa2(256);
+  a.fill(xa);
+  b.fill(xb);
+  c.fill(xc);
+  a2.fill(xa2);
+  EXPECT_EQ(xa, xa2);
+  EXPECT_NE(xa, xb);
+  EXPECT_NE(xa, xc);
+  double sab = 0, lag = 0;
+  auto p = FloatNormalGenerator::for_stream(1, 10), q = FloatNormalGenerator::for_stream(1, 11);
+  constexpr int kN = 200000;
+  float prev = 0.0f;
+  for (int i = 0; i < kN; ++i) {
+    const float x = p.next();
+    sab += static_cast<double>(x) * static_cast<double>(q.next());
+    // The two halves of one 64-bit word are consecutive values: they must not correlate.
+    lag += static_cast<double>(x) * static_cast<double>(prev);
+    prev = x;
+  }
+  const double bound = kSigmas / std::sqrt(static_cast<double>(kN));
+  EXPECT_LT(std::fabs(sab / kN), bound);
+  EXPECT_LT(std::fabs(lag / kN), bound);
+}
+
 }  // namespace
 }  // namespace windlog::wind
