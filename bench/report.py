@@ -201,28 +201,31 @@ def store(run_dir, table, res):
     res["store"] = out
 
 
-def stream(run_dir, table, res):
-    lg = load(run_dir, "loadgen.json")
+def stream(run_dir, table, res, name="loadgen.json", section="stream", footprint=True):
+    """One load-generator run. The second, `stream-rt`, repeats it with the daemon's event-loop
+    thread and the load generator at SCHED_FIFO 20 (scripts/bench), which keeps the other
+    sessions' compile jobs on this shared machine off the two processes being measured."""
+    lg = load(run_dir, name)
     if not lg:
-        table.add("stream", "load test", "not run")
-        res["stream"] = None
+        table.add(section, "load test", "not run")
+        res[section.replace("-", "_")] = None
         return
-    res["stream"] = lg
+    res[section.replace("-", "_")] = lg
     for p in lg.get("phases", []):
         k = p["clients"]
         held = p["fps_client_min"] >= 59.0 and p["latency_p99_ms"] < 5.0
         cpu = p.get("daemon_cpu_cores")
-        table.add("stream", f"K={k}: fps per client min / median / total",
+        table.add(section, f"K={k}: fps per client min / median / total",
                   f"{p['fps_client_min']:.1f} / {p['fps_client_median']:.1f} / "
                   f"{p['fps_total']:.0f}", "", "60 fps")
-        table.add("stream", f"K={k}: latency p50 / p99",
+        table.add(section, f"K={k}: latency p50 / p99",
                   f"{p['latency_p50_ms']:.2f} / {p['latency_p99_ms']:.2f} ms", "",
                   "p99 < 5 ms" if k == 200 else "", status(held) if k == 200 else "")
-        table.add("stream", f"K={k}: dropped (seq gaps / reported)",
+        table.add(section, f"K={k}: dropped (seq gaps / reported)",
                   f"{p['seq_gap_frames']} / {p['dropped_reported']}")
         if cpu is not None:
             ok = cpu < 0.5 if k == 200 else None
-            table.add("stream", f"K={k}: daemon CPU, RSS",
+            table.add(section, f"K={k}: daemon CPU, RSS",
                       f"{cpu:.3f} cores, {p['daemon_rss_mib']:.1f} MiB",
                       f"waited {p.get('daemon_runqueue_wait_cores', float('nan')):.3f} cores "
                       f"for a CPU; loadgen {p['loadgen_cpu_cores']:.3f} cores",
@@ -230,17 +233,19 @@ def stream(run_dir, table, res):
     held = [p["clients"] for p in lg.get("phases", [])
             if p["fps_client_min"] >= 59.0 and p["latency_p99_ms"] < 5.0 and
             p.get("daemon_cpu_cores", 0) < 0.5]
-    table.add("stream", "largest K holding 60 fps, p99 < 5 ms, < 0.5 core",
+    table.add(section, "largest K holding 60 fps, p99 < 5 ms, < 0.5 core",
               str(max(held)) if held else "none", "", "200", status(200 in held))
     st = lg.get("slow_test")
     if st:
         change = st["others_p99_change_pct"]
-        table.add("stream", f"slow reader, K={st['clients']}: others' p99 change",
+        table.add(section, f"slow reader, K={st['clients']}: others' p99 change",
                   f"{change:+.1f} %",
                   f"baseline spread {st['baseline_p99_spread_pct']:.1f} %; slow client lost "
                   f"{st['with_slow_reader']['slow_seq_gap_frames']} frames",
                   "<= 10 %", status(change <= 10))
     idle = lg.get("daemon_idle_rss_mib")
+    if not footprint:
+        return
     if idle is not None:
         table.add("footprint", "daemon RSS idle", f"{idle:.1f} MiB", "", "< 20 MB",
                   status(idle * 2**20 < 20e6))
@@ -258,6 +263,7 @@ def main():
     field(run_dir, table, res)
     store(run_dir, table, res)
     stream(run_dir, table, res)
+    stream(run_dir, table, res, "loadgen_rt.json", "stream-rt", footprint=False)
     text = table.text()
     res["table"] = text.splitlines()
     with open(out_path, "w", encoding="utf-8") as fh:

@@ -13,6 +13,11 @@ namespace {
 constexpr std::size_t kMaxStepsPerAdvance = 1 << 16;
 constexpr double kIntervalSmoothing = 0.2;  // EMA weight of the newest inter-sample time
 constexpr double kMinRampS = 0.01, kMaxRampS = 2.0;
+// The high band's outputs per transform: its filter spans 16 384 taps at 60 Hz, but the output
+// buffer is only points x hop floats per component (512 KiB at 64 points), instead of
+// points x 16 384 with the default hop; the transforms (18 432 points, every 34 s) cost
+// well under 1 % of a core.
+constexpr std::size_t kHighBandHopSamples = 2048;
 
 std::int64_t unix_time_us() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
@@ -29,6 +34,7 @@ Expected<std::unique_ptr<LiveField>, std::string> LiveField::create(const LiveFi
   gc.points = opt.points;
   gc.dt_s = dt_s;
   gc.block_samples = wind::StreamGenerator::recommended_block_samples(dt_s, opt.lowcut_hz);
+  gc.hop_samples = std::min(kHighBandHopSamples, gc.block_samples / 2);
   gc.seed = opt.seed;
   gc.lowcut_hz = opt.lowcut_hz;
   gc.crossover = wind::Crossover::kButterworth2;

@@ -6,7 +6,6 @@
 #include <bit>
 #include <cmath>
 #include <complex>
-#include <cstring>
 #include <mutex>
 #include <numbers>
 #include <string>
@@ -38,34 +37,53 @@ ComplexBuffer alloc_complex(std::size_t n) {
   return ComplexBuffer(reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n)));
 }
 
-// A zero-phase FIR filter for one model: gain[k] multiplies the noise spectrum (1/N folded in),
-// taps[j] is its circular impulse response (for variances and blends).
+fftw_complex* as_fftw(ComplexBuffer& b) {
+  return reinterpret_cast<fftw_complex*>(b.get());
+}
+
+// A zero-phase FIR filter for one model. Its impulse response is even, so only its right half
+// is kept (for variances and blends); gain[k] is its DFT on the transform grid (1/M folded in).
 struct Filter {
   std::vector<double> gain;
-  std::vector<double> taps;
-  double variance = 0.0;  // sum of taps^2: the output variance for unit white noise
+  std::vector<double> half_taps;  // h[0], h[1], ... h[N/4 - 1]; h[-j] = h[j]
+  double variance = 0.0;          // sum over all taps of h^2: the output variance for unit noise
+};
+
+double even_dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = a[0] * b[0];
+  for (std::size_t j = 1; j < a.size(); ++j) s += 2 * a[j] * b[j];
+  return s;
+}
+
+// One point of one component. Its noise is never stored: a window is regenerated from the
+// generator state at its first sample.
+struct Series {
+  explicit Series(const NormalGenerator& g) : window_start(g), next_start(g) {}
+  NormalGenerator window_start;  // at the first noise sample of the current window
+  NormalGenerator next_start;    // at the first noise sample of the next window (hop later)
 };
 
 // One component (u or v) at every point.
 struct Component {
   Filter active, incoming;
-  double covariance = 0.0;                      // sum active.taps * incoming.taps, during a swap
-  std::vector<RealBuffer> noise;                // per point, N samples: the current block's input
-  std::vector<NormalGenerator> rng;             // per point
-  std::vector<float> out_active, out_incoming;  // point-major [p * B + j], current block
+  double covariance = 0.0;  // sum active.taps * incoming.taps, during a swap
+  std::vector<Series> series;
+  // Point-major [p * hop + j], the current block. out_incoming exists only during a swap.
+  std::vector<float> out_active, out_incoming;
 };
 
 }  // namespace
 
 struct StreamGenerator::Impl {
   Config cfg;
-  std::size_t n = 0;  // FFT length
-  std::size_t b = 0;  // outputs per block, n / 2
-  fftw_plan r2c = nullptr, c2r = nullptr;
-  RealBuffer real_scratch;
+  std::size_t n = 0;    // design length (block_samples): the filter spans n/2 taps
+  std::size_t hop = 0;  // outputs per block
+  std::size_t m = 0;    // transform length, n/2 + hop
+  fftw_plan r2c = nullptr, c2r = nullptr;  // length m, on window / spectrum / product
+  RealBuffer window;                       // a noise window in, a filtered window out
   ComplexBuffer spectrum, product;
   Component comp[2];    // u, v
-  std::size_t pos = 0;  // read position in the current block, 0 .. b
+  std::size_t pos = 0;  // read position in the current block, 0 .. hop
   std::uint64_t emitted = 0;
   bool swapping = false;
   std::uint64_t swap_start = 0;
@@ -94,23 +112,48 @@ struct StreamGenerator::Impl {
     return raw > 0 ? std::sqrt(want / raw) : 0.0;
   }
 
+  // The filter's spectrum on the transform grid, from its taps.
+  void transform_taps(Filter& f) {
+    std::fill_n(window.get(), m, 0.0);
+    for (std::size_t j = 0; j < f.half_taps.size(); ++j) {
+      window[j] = f.half_taps[j];
+      if (j > 0) window[m - j] = f.half_taps[j];
+    }
+    fftw_execute_dft_r2c(r2c, window.get(), as_fftw(spectrum));
+    f.gain.resize(m / 2 + 1);
+    for (std::size_t k = 0; k < f.gain.size(); ++k)
+      f.gain[k] = spectrum[k].real() / static_cast<double>(m);  // h is even: its DFT is real
+  }
+
+  // Overwrites `window` (set_models regenerates it before filtering again).
   void design(const SpectrumModel& model, Filter& f) {
     const double df = 1.0 / (static_cast<double>(n) * cfg.dt_s);
     const std::size_t bins = n / 2 + 1;
-    // Target gain sqrt(S / (2 dt)) on the N-point grid: unit white noise has one-sided PSD 2 dt.
-    product[0] = 0.0;
+    // The design grid has n points; its buffers and plan live only here (a model swap is rare).
+    ComplexBuffer gain = alloc_complex(bins);
+    RealBuffer taps = alloc_real(n);
+    fftw_plan plan;
+    {
+      const std::lock_guard lock(fftw_planner_mutex());
+      plan = fftw_plan_dft_c2r_1d(static_cast<int>(n), as_fftw(gain), taps.get(), FFTW_ESTIMATE);
+    }
+    // Target gain sqrt(S / (2 dt)): unit white noise has one-sided PSD 2 dt.
+    gain[0] = 0.0;
     for (std::size_t k = 1; k < bins; ++k) {
       const double nk = df * static_cast<double>(k);
       const double w = crossover_high_weight(nk, cfg.lowcut_hz, cfg.crossover);
-      product[k] = std::sqrt(model.psd(nk) / (2.0 * cfg.dt_s)) * w;
+      gain[k] = std::sqrt(model.psd(nk) / (2.0 * cfg.dt_s)) * w;
     }
-    fftw_execute_dft_c2r(c2r, reinterpret_cast<fftw_complex*>(product.get()), real_scratch.get());
-    // Keep the central K = N/2 taps (|j| < N/4) under a Tukey window (flat for |j| <= N/8, cosine
+    fftw_execute(plan);
+    {
+      const std::lock_guard lock(fftw_planner_mutex());
+      fftw_destroy_plan(plan);
+    }
+    // Keep the central N/2 taps (|j| < N/4) under a Tukey window (flat for |j| <= N/8, cosine
     // taper to zero at N/4), so the circular convolution below is a true linear one on the
-    // N/2 outputs overlap-save keeps.
+    // hop outputs overlap-save keeps.
     const std::size_t half = n / 4, flat = n / 8;
-    f.taps.assign(n, 0.0);
-    f.variance = 0.0;
+    f.half_taps.assign(half, 0.0);
     for (std::size_t j = 0; j < half; ++j) {
       double w = 1.0;
       if (j > flat) {
@@ -118,58 +161,59 @@ struct StreamGenerator::Impl {
                                   static_cast<double>(half - flat));
         w = c * c;
       }
-      const double tap = w * real_scratch[j] / static_cast<double>(n);
-      f.taps[j] = tap;
-      if (j > 0) f.taps[n - j] = tap;
-      f.variance += j > 0 ? 2 * tap * tap : tap * tap;
+      f.half_taps[j] = w * taps[j] / static_cast<double>(n);
     }
-    std::copy(f.taps.begin(), f.taps.end(), real_scratch.get());
-    fftw_execute_dft_r2c(r2c, real_scratch.get(), reinterpret_cast<fftw_complex*>(spectrum.get()));
-    f.gain.resize(bins);
-    for (std::size_t k = 0; k < bins; ++k)
-      f.gain[k] = spectrum[k].real() / static_cast<double>(n);  // h is even: its DFT is real
+    f.variance = even_dot(f.half_taps, f.half_taps);
+    transform_taps(f);
   }
 
-  // Filters point p's current noise block with `f` into out[p * b ...].
-  void filter_block(Component& c, std::size_t p, const Filter& f, std::vector<float>& out) {
-    fftw_execute_dft_r2c(r2c, c.noise[p].get(), reinterpret_cast<fftw_complex*>(spectrum.get()));
-    const std::size_t bins = n / 2 + 1;
-    for (std::size_t k = 0; k < bins; ++k) product[k] = spectrum[k] * f.gain[k];
-    fftw_execute_dft_c2r(c2r, reinterpret_cast<fftw_complex*>(product.get()), real_scratch.get());
-    // Valid outputs of the circular convolution with taps |j| < N/4: indices N/4 .. 3N/4.
-    const double* y = real_scratch.get() + n / 4;
-    float* dst = out.data() + p * b;
-    for (std::size_t j = 0; j < b; ++j) dst[j] = static_cast<float>(y[j]);
+  // The current window's noise into `window`; records where the next window starts.
+  void load_window(Series& s) {
+    NormalGenerator g = s.window_start;
+    g.fill(std::span<double>(window.get(), hop));
+    s.next_start = g;
+    g.fill(std::span<double>(window.get() + hop, m - hop));
   }
 
-  void advance_noise(Component& c, std::size_t p) {
-    double* x = c.noise[p].get();
-    std::memmove(x, x + b, b * sizeof(double));
-    c.rng[p].fill(std::span<double>(x + b, n - b));
+  // Filters the spectrum of point p's window with `f` into out[p * hop ...].
+  void apply(const Filter& f, std::size_t p, std::vector<float>& out) {
+    for (std::size_t k = 0; k < f.gain.size(); ++k) product[k] = spectrum[k] * f.gain[k];
+    fftw_execute_dft_c2r(c2r, as_fftw(product), window.get());
+    // Valid outputs of the circular convolution with taps |j| < N/4 start at N/4.
+    const double* y = window.get() + n / 4;
+    float* dst = out.data() + p * hop;
+    for (std::size_t j = 0; j < hop; ++j) dst[j] = static_cast<float>(y[j]);
+  }
+
+  // Regenerates and filters point p's current window (with the incoming filter too if asked).
+  void filter_point(Component& c, std::size_t p, bool incoming_too) {
+    load_window(c.series[p]);
+    fftw_execute_dft_r2c(r2c, window.get(), as_fftw(spectrum));
+    apply(c.active, p, c.out_active);
+    if (incoming_too) apply(c.incoming, p, c.out_incoming);
   }
 
   void next_block() {
     for (Component& c : comp) {
       for (std::size_t p = 0; p < cfg.points; ++p) {
-        advance_noise(c, p);
-        filter_block(c, p, c.active, c.out_active);
-        if (swapping) filter_block(c, p, c.incoming, c.out_incoming);
+        c.series[p].window_start = c.series[p].next_start;
+        filter_point(c, p, swapping);
       }
     }
     pos = 0;
   }
 
   void refilter_current(Component& c, bool incoming_too) {
-    for (std::size_t p = 0; p < cfg.points; ++p) {
-      filter_block(c, p, c.active, c.out_active);
-      if (incoming_too) filter_block(c, p, c.incoming, c.out_incoming);
-    }
+    for (std::size_t p = 0; p < cfg.points; ++p) filter_point(c, p, incoming_too);
   }
 
   void finish_swap() {
     for (Component& c : comp) {
       std::swap(c.active, c.incoming);
       std::swap(c.out_active, c.out_incoming);
+      // Releasing is not allocating: next() stays allocation-free.
+      c.incoming = Filter{};
+      std::vector<float>().swap(c.out_incoming);
     }
     swapping = false;
   }
@@ -196,6 +240,13 @@ Expected<StreamGenerator, SynthesisError> StreamGenerator::create(const Config& 
                                      "got " +
                                          std::to_string(config.block_samples)});
   }
+  if (config.hop_samples > config.block_samples / 2) {
+    return unexpected(
+        SynthesisError{SynthesisErrc::kInvalidLength,
+                       "StreamGenerator: hop_samples must be at most block_samples / 2 = " +
+                           std::to_string(config.block_samples / 2) + ", got " +
+                           std::to_string(config.hop_samples)});
+  }
   if (!(config.dt_s > 0) || !std::isfinite(config.dt_s)) {
     return unexpected(
         SynthesisError{SynthesisErrc::kInvalidTimeStep,
@@ -215,36 +266,31 @@ Expected<StreamGenerator, SynthesisError> StreamGenerator::create(const Config& 
   Impl& s = *impl;
   s.cfg = config;
   s.n = config.block_samples;
-  s.b = s.n / 2;
-  const std::size_t bins = s.n / 2 + 1;
-  s.real_scratch = alloc_real(s.n);
+  s.hop = config.hop_samples == 0 ? s.n / 2 : config.hop_samples;
+  s.cfg.hop_samples = s.hop;
+  s.m = s.n / 2 + s.hop;
+  const std::size_t bins = s.m / 2 + 1;
+  s.window = alloc_real(s.m);
   s.spectrum = alloc_complex(bins);
   s.product = alloc_complex(bins);
   {
     const std::lock_guard lock(fftw_planner_mutex());
-    s.r2c = fftw_plan_dft_r2c_1d(static_cast<int>(s.n), s.real_scratch.get(),
-                                 reinterpret_cast<fftw_complex*>(s.spectrum.get()), FFTW_ESTIMATE);
-    s.c2r = fftw_plan_dft_c2r_1d(static_cast<int>(s.n),
-                                 reinterpret_cast<fftw_complex*>(s.product.get()),
-                                 s.real_scratch.get(), FFTW_ESTIMATE);
+    s.r2c = fftw_plan_dft_r2c_1d(static_cast<int>(s.m), s.window.get(), as_fftw(s.spectrum),
+                                 FFTW_ESTIMATE);
+    s.c2r = fftw_plan_dft_c2r_1d(static_cast<int>(s.m), as_fftw(s.product), s.window.get(),
+                                 FFTW_ESTIMATE);
   }
   for (std::size_t c = 0; c < 2; ++c) {
     Component& comp = s.comp[c];
-    comp.noise.reserve(config.points);
-    comp.rng.reserve(config.points);
-    for (std::size_t p = 0; p < config.points; ++p) {
-      comp.rng.push_back(NormalGenerator::for_stream(config.seed, 2 * p + c));
-      comp.noise.push_back(alloc_real(s.n));
-      // The first block's input: its second half is drawn by next_block(), the first half here.
-      double* x = comp.noise.back().get();
-      comp.rng.back().fill(std::span<double>(x + s.b, s.n - s.b));
-    }
-    comp.out_active.assign(config.points * s.b, 0.0f);
-    comp.out_incoming.assign(config.points * s.b, 0.0f);
+    comp.series.reserve(config.points);
+    for (std::size_t p = 0; p < config.points; ++p)
+      comp.series.emplace_back(NormalGenerator::for_stream(config.seed, 2 * p + c));
+    comp.out_active.assign(config.points * s.hop, 0.0f);
   }
   s.design(u_model, s.comp[0].active);
   s.design(v_model, s.comp[1].active);
-  s.next_block();
+  // The first window starts at each series' first noise sample.
+  for (Component& comp : s.comp) s.refilter_current(comp, false);
   return StreamGenerator(std::move(impl));
 }
 
@@ -270,8 +316,8 @@ Expected<void, SynthesisError> StreamGenerator::next(std::size_t samples, std::s
   }
   std::size_t k = 0;
   while (k < samples) {
-    if (s.pos == s.b) s.next_block();
-    const std::size_t chunk = std::min(samples - k, s.b - s.pos);
+    if (s.pos == s.hop) s.next_block();
+    const std::size_t chunk = std::min(samples - k, s.hop - s.pos);
     float* outs[2] = {u_out.data(), v_out.data()};
     for (std::size_t c = 0; c < 2; ++c) {
       const Component& comp = s.comp[c];
@@ -279,7 +325,7 @@ Expected<void, SynthesisError> StreamGenerator::next(std::size_t samples, std::s
       if (!s.swapping) {
         for (std::size_t j = 0; j < chunk; ++j)
           for (std::size_t p = 0; p < points; ++p)
-            dst[j * points + p] = comp.out_active[p * s.b + s.pos + j];
+            dst[j * points + p] = comp.out_active[p * s.hop + s.pos + j];
         continue;
       }
       for (std::size_t j = 0; j < chunk; ++j) {
@@ -288,7 +334,7 @@ Expected<void, SynthesisError> StreamGenerator::next(std::size_t samples, std::s
         const auto wo = static_cast<float>(g * (1 - a));
         const auto wn = static_cast<float>(g * a);
         for (std::size_t p = 0; p < points; ++p) {
-          const std::size_t i = p * s.b + s.pos + j;
+          const std::size_t i = p * s.hop + s.pos + j;
           dst[j * points + p] = wo * comp.out_active[i] + wn * comp.out_incoming[i];
         }
       }
@@ -317,12 +363,9 @@ Expected<void, SynthesisError> StreamGenerator::set_models(const SpectrumModel& 
       const double g = Impl::blend_gain(c, a);
       for (std::size_t i = 0; i < c.active.gain.size(); ++i)
         c.active.gain[i] = g * ((1 - a) * c.active.gain[i] + a * c.incoming.gain[i]);
-      double var = 0.0;
-      for (std::size_t i = 0; i < c.active.taps.size(); ++i) {
-        c.active.taps[i] = g * ((1 - a) * c.active.taps[i] + a * c.incoming.taps[i]);
-        var += c.active.taps[i] * c.active.taps[i];
-      }
-      c.active.variance = var;
+      for (std::size_t i = 0; i < c.active.half_taps.size(); ++i)
+        c.active.half_taps[i] = g * ((1 - a) * c.active.half_taps[i] + a * c.incoming.half_taps[i]);
+      c.active.variance = even_dot(c.active.half_taps, c.active.half_taps);
     }
     s.swapping = false;
   }
@@ -330,15 +373,17 @@ Expected<void, SynthesisError> StreamGenerator::set_models(const SpectrumModel& 
   s.design(v_model, s.comp[1].incoming);
   const double len = crossfade_s / s.cfg.dt_s;
   if (!(len >= 1.0)) {
-    for (Component& c : s.comp) std::swap(c.active, c.incoming);
-    for (Component& c : s.comp) s.refilter_current(c, false);
+    for (Component& c : s.comp) {
+      std::swap(c.active, c.incoming);
+      c.incoming = Filter{};
+      std::vector<float>().swap(c.out_incoming);
+      s.refilter_current(c, false);
+    }
     return {};
   }
   for (Component& c : s.comp) {
-    double cov = 0.0;
-    for (std::size_t i = 0; i < c.active.taps.size(); ++i)
-      cov += c.active.taps[i] * c.incoming.taps[i];
-    c.covariance = cov;
+    c.covariance = even_dot(c.active.half_taps, c.incoming.half_taps);
+    c.out_incoming.resize(s.cfg.points * s.hop);
     s.refilter_current(c, true);
   }
   s.swapping = true;

@@ -15,7 +15,10 @@
 // (1 - a) sigma_old^2 + a sigma_new^2 exactly (the eddies continue, only their spectrum changes).
 //
 // Memory is allocated in the constructor (and by set_models for filter design); next() does not
-// allocate. Thread-compatible: one instance used by one thread at a time.
+// allocate. It is O(points * hop_samples) floats plus O(block_samples) scratch: the noise is
+// never stored, each transform regenerates its input window from the saved generator state
+// (the normal source's sequence depends only on how many values were drawn). Thread-compatible:
+// one instance used by one thread at a time.
 
 #include <cstddef>
 #include <cstdint>
@@ -34,8 +37,13 @@ class StreamGenerator {
   struct Config {
     std::size_t points = 64;
     double dt_s = 1.0 / 60.0;
-    std::size_t block_samples = 8192;  // FFT length; power of two >= 64. next() runs one
-                                       // transform pair per block_samples/2 output samples.
+    std::size_t block_samples = 8192;  // filter design length; power of two >= 64. The filter
+                                       // spans block_samples/2 taps.
+    // Outputs per transform pair, in [1, block_samples/2]; 0 means block_samples/2. Each
+    // transform has length block_samples/2 + hop_samples (keep its factors small, e.g. a power
+    // of two). The output is the same for every hop (up to float rounding): a smaller hop only
+    // trades memory (points * hop_samples floats per component) for more, smaller transforms.
+    std::size_t hop_samples = 0;
     std::uint64_t seed = 1;
     double lowcut_hz = 0.0;  // model faded out below this (0: full model down to the filter's
                              // resolution); the daemon adds the measured low band itself
@@ -46,8 +54,8 @@ class StreamGenerator {
   // least 1024, a power of two. For lowcut_hz <= 0 returns 8192.
   static std::size_t recommended_block_samples(double dt_s, double lowcut_hz);
 
-  // Fails on points == 0, dt_s <= 0, block_samples not a power of two >= 64, or an invalid
-  // model (non-positive mean speed or height).
+  // Fails on points == 0, dt_s <= 0, block_samples not a power of two >= 64, hop_samples above
+  // block_samples/2, or an invalid model (non-positive mean speed or height).
   static Expected<StreamGenerator, SynthesisError> create(const Config& config,
                                                           const SpectrumModel& u_model,
                                                           const SpectrumModel& v_model);

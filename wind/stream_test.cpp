@@ -8,6 +8,7 @@
 #include <new>
 #include <numbers>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "wind/paper_cases.hpp"
@@ -192,6 +193,40 @@ TEST(Stream, OutputDoesNotDependOnRequestSizesAndFollowsTheSeed) {
   EXPECT_NE(ua, uc);
 }
 
+TEST(Stream, TheHopChangesNothingButTheTransformSizes) {
+  // The output is one linear convolution of the same noise with the same taps, whatever the
+  // hop: only float rounding may differ. Across several blocks and a model swap.
+  constexpr std::size_t kTotal = 9000, kPoints = 3, kSwapAt = 3000;
+  SpectrumModel fast = case1_u();
+  fast.kind = ModelKind::kKaimalU;
+  fast.mean_speed_ms = 12.0;
+  fast.ustar_ms = 0.9;
+  auto run_with_hop = [&](std::size_t hop) {
+    StreamGenerator::Config cfg = config(kPoints, 9);
+    cfg.hop_samples = hop;
+    auto g = StreamGenerator::create(cfg, case1_u(), case1_v());
+    EXPECT_TRUE(g);
+    std::vector<float> u(kTotal * kPoints), v(u.size());
+    EXPECT_TRUE(g->next(kSwapAt, std::span(u).first(kSwapAt * kPoints),
+                        std::span(v).first(kSwapAt * kPoints)));
+    EXPECT_TRUE(g->set_models(fast, case1_v(), 20.0));
+    EXPECT_TRUE(g->next(kTotal - kSwapAt, std::span(u).subspan(kSwapAt * kPoints),
+                        std::span(v).subspan(kSwapAt * kPoints)));
+    return std::pair(u, v);
+  };
+  const auto reference = run_with_hop(0);  // block_samples / 2 = 2048
+  constexpr float kRounding = 1e-5f;       // m/s; the values are O(1 m/s)
+  for (std::size_t hop : {std::size_t{256}, std::size_t{1000}}) {
+    const auto [u, v] = run_with_hop(hop);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      differ += std::abs(u[i] - reference.first[i]) > kRounding;
+      differ += std::abs(v[i] - reference.second[i]) > kRounding;
+    }
+    EXPECT_EQ(differ, 0u) << "hop " << hop;
+  }
+}
+
 TEST(Stream, SampleVarianceConvergesToTheFilterVariance) {
   auto g = StreamGenerator::create(config(8, 3), case1_u(), case1_v());
   ASSERT_TRUE(g);
@@ -281,6 +316,10 @@ TEST(Stream, NextDoesNotAllocateInSteadyState) {
 TEST(Stream, RejectsBadConfigurationAndSpans) {
   StreamGenerator::Config c = config(4);
   c.block_samples = 1000;
+  EXPECT_EQ(StreamGenerator::create(c, case1_u(), case1_v()).error().code,
+            SynthesisErrc::kInvalidLength);
+  c = config(4);
+  c.hop_samples = c.block_samples / 2 + 1;
   EXPECT_EQ(StreamGenerator::create(c, case1_u(), case1_v()).error().code,
             SynthesisErrc::kInvalidLength);
   c = config(0);

@@ -36,6 +36,7 @@ WsSession::WsSession(boost::asio::ip::tcp::socket&& socket, ConnectionSlot slot,
     : ws_(std::move(socket)),
       slot_(std::move(slot)),
       ctx_(slot_.context()),
+      frames_(static_cast<std::size_t>(ctx_.options.limits.queue_frames)),
       authorized_(authorized) {
   ++ctx_.open_ws;
 }
@@ -47,11 +48,13 @@ WsSession::~WsSession() {
 
 void WsSession::run(beast::http::request<beast::http::string_body> request) {
   // Beast's suggested server timeouts: 30 s handshake, idle pings, so half-open peers go away.
-  beast::get_lowest_layer(ws_).expires_never();
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
   ws_.set_option(websocket::stream_base::decorator(
       [](websocket::response_type& res) { res.set(beast::http::field::server, "windlogd"); }));
   ws_.read_message_max(ctx_.options.hard_message_bytes);
+  // One WebSocket frame per message: Beast's default fragments at 4 KiB, which turned each
+  // 32 KiB frame into 9 writes (9 syscalls, 9 segments and 9 reader wake-ups).
+  ws_.auto_fragment(false);
   ws_.async_accept(request,
                    [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
 }
@@ -87,9 +90,10 @@ void WsSession::stop() {
 }
 
 void WsSession::do_read() {
-  ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t n) {
-    self->on_read(ec, n);
-  });
+  ws_.async_read(buffer_, with_memory(handler_memory_, [self = shared_from_this()](
+                                                           beast::error_code ec, std::size_t n) {
+                   self->on_read(ec, n);
+                 }));
 }
 
 void WsSession::on_read(beast::error_code ec, std::size_t) {
@@ -143,9 +147,11 @@ void WsSession::handle_text(std::string_view text) {
     ctx_.hub.subscribe(shared_from_this(), sub->sub);
     registered_ = true;
     const auto key = group_key(sub->sub);
-    send_json(protocol::subscribed_json(
-        sub->sub, protocol::frame_bytes(static_cast<std::uint16_t>(key.grid.nx),
-                                        static_cast<std::uint16_t>(key.grid.ny), key.components)));
+    const std::size_t bytes =
+        protocol::frame_bytes(static_cast<std::uint16_t>(key.grid.nx),
+                              static_cast<std::uint16_t>(key.grid.ny), key.components);
+    size_send_buffer(bytes);
+    send_json(protocol::subscribed_json(sub->sub, bytes));
   } else if (std::holds_alternative<protocol::UnsubscribeMsg>(*msg)) {
     ctx_.hub.unsubscribe(this);
     frames_.clear();
@@ -153,6 +159,18 @@ void WsSession::handle_text(std::string_view text) {
   } else if (const auto* ping = std::get_if<protocol::PingMsg>(&*msg)) {
     send_json(protocol::pong_json(ping->id_json, unix_time_us()));
   }
+}
+
+void WsSession::size_send_buffer(std::size_t frame_bytes) {
+  const int frames = ctx_.options.send_buffer_frames;
+  if (frames <= 0) return;
+  // Linux doubles the value for its bookkeeping and keeps a floor of a few KiB; JSON messages
+  // are small next to a frame.
+  const auto bytes = static_cast<int>(
+      std::min<std::size_t>(frame_bytes * static_cast<std::size_t>(frames), std::size_t{64} << 20));
+  boost::system::error_code ec;
+  ws_.next_layer().set_option(boost::asio::socket_base::send_buffer_size(bytes), ec);
+  if (ec) log::debug("server", "SO_SNDBUF {}: {}", bytes, ec.message());
 }
 
 void WsSession::send_json(std::string json) {
@@ -175,13 +193,11 @@ void WsSession::deliver_text(const SharedText& text) {
 
 void WsSession::deliver_frame(const SharedFrame& frame) {
   if (!open_) return;
-  if (frames_.size() >= static_cast<std::size_t>(ctx_.options.limits.queue_frames)) {
-    frames_.pop_front();
+  if (frames_.push(frame)) {
     ++dropped_total_;
     ++dropped_unreported_;
     ++ctx_.counters.frames_dropped;
   }
-  frames_.push_back(frame);
   report_drops(false);
   maybe_write();
 }
@@ -198,24 +214,27 @@ void WsSession::report_drops(bool force) {
 
 void WsSession::maybe_write() {
   if (!std::holds_alternative<std::monostate>(in_flight_)) return;
-  auto done = [self = shared_from_this()](beast::error_code ec, std::size_t n) {
-    self->on_write(ec, n);
+  auto done = [this] {
+    return with_memory(handler_memory_,
+                       [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                         self->on_write(ec, n);
+                       });
   };
   if (!texts_.empty()) {
-    SharedText text = std::move(texts_.front());
+    in_flight_ = std::move(texts_.front());
     texts_.pop_front();
-    in_flight_ = text;
+    const std::string& text = *std::get<SharedText>(in_flight_);
     ws_.text(true);
-    ws_.async_write(boost::asio::buffer(*text), std::move(done));
+    ws_.async_write(boost::asio::buffer(text), done());
   } else if (close_pending_) {
     close_pending_ = false;
     ws_.async_close(close_reason_, [self = shared_from_this()](beast::error_code) {});
   } else if (open_ && !frames_.empty()) {
-    SharedFrame frame = std::move(frames_.front());
-    frames_.pop_front();
-    in_flight_ = frame;
+    // The group's shared buffer itself is written: no per-client copy.
+    in_flight_ = frames_.pop();
+    const auto& frame = *std::get<SharedFrame>(in_flight_);
     ws_.binary(true);
-    ws_.async_write(boost::asio::buffer(frame->data(), frame->size()), std::move(done));
+    ws_.async_write(boost::asio::buffer(frame.data(), frame.size()), done());
   }
 }
 

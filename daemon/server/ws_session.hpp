@@ -9,7 +9,6 @@
 
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
-#include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/http/message.hpp>
 #include <boost/beast/http/string_body.hpp>
 #include <boost/beast/websocket/stream.hpp>
@@ -18,6 +17,8 @@
 #include <memory>
 #include <variant>
 
+#include "daemon/server/frame_queue.hpp"
+#include "daemon/server/handler_memory.hpp"
 #include "daemon/server/server_context.hpp"
 #include "daemon/server/subscriber.hpp"
 
@@ -45,6 +46,8 @@ class WsSession : public std::enable_shared_from_this<WsSession>,
   void on_read(boost::beast::error_code ec, std::size_t bytes);
   void handle_text(std::string_view text);
   void send_json(std::string json);
+  // SO_SNDBUF for options.send_buffer_frames frames of frame_bytes (subscribe time).
+  void size_send_buffer(std::size_t frame_bytes);
   void maybe_write();
   void on_write(boost::beast::error_code ec, std::size_t bytes);
   // Stops frames and sends a close frame after the queued JSON (or at once: discard_texts).
@@ -52,12 +55,15 @@ class WsSession : public std::enable_shared_from_this<WsSession>,
              bool discard_texts = false);
   void report_drops(bool force);
 
-  boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
+  // A plain socket below the WebSocket: Beast's tcp_stream adds a timer layer and executor copies
+  // to every write, and the WebSocket stream keeps its own handshake and idle timeouts.
+  boost::beast::websocket::stream<boost::asio::ip::tcp::socket> ws_;
   ConnectionSlot slot_;
   ServerContext& ctx_;
   boost::beast::flat_buffer buffer_;
   std::deque<SharedText> texts_;
-  std::deque<SharedFrame> frames_;
+  FrameQueue frames_;
+  std::shared_ptr<HandlerMemory> handler_memory_ = std::make_shared<HandlerMemory>();
   std::variant<std::monostate, SharedText, SharedFrame> in_flight_;
   bool authorized_;
   bool registered_ = false;  // known to the hub
