@@ -31,6 +31,7 @@ server::ServerOptions server_options(const Config& c) {
   o.token = c.token;
   o.limits = c.limits;
   o.max_connections = c.max_connections;
+  o.send_buffer_frames = c.send_buffer_frames;
   o.default_height_m = c.height_m;
   return o;
 }
@@ -96,7 +97,9 @@ Expected<void, std::string> App::start() {
   started_at_ = Clock::now();
   log::set_level(config_.log_level);
 
-  auto opened = store::Store::open(config_.db_path);
+  store::OpenOptions store_options;
+  store_options.max_page_count = config_.max_page_count;
+  auto opened = store::Store::open(config_.db_path, store_options);
   if (!opened) return unexpected("store: " + opened.error().describe());
   store_.emplace(std::move(*opened));
   if (auto rec = store_->recover_open_sessions(now_ms()); rec) {
@@ -289,6 +292,12 @@ void App::flush_store() {
   auto r = store_->flush();
   if (r) {
     if (flush_failing_) log::notice("store", "flushes succeed again");
+    if (!unrecorded_store_error_.empty()) {
+      auto details = json::parse(unrecorded_store_error_);
+      details["recorded_late"] = true;
+      record_event(store::EventKind::kStoreError, details);
+      unrecorded_store_error_.clear();
+    }
     flush_failing_ = false;
     return;
   }
@@ -296,9 +305,13 @@ void App::flush_store() {
   if (!flush_failing_) {
     log::error("store", "flush failed ({} samples buffered): {}", store_->pending_samples(),
                r.error().describe());
-    record_event(store::EventKind::kStoreError,
-                 {{"code", std::string(store::to_string(r.error().code))},
-                  {"pending", store_->pending_samples()}});
+    const json details{{"code", std::string(store::to_string(r.error().code))},
+                       {"pending", store_->pending_samples()},
+                       {"failed_at_ms", now_ms()}};
+    const auto failed_before = counters_.events_failed;
+    record_event(store::EventKind::kStoreError, details);
+    // A full disk usually refuses the event too: keep it for the first successful flush.
+    if (counters_.events_failed != failed_before) unrecorded_store_error_ = details.dump();
   }
   flush_failing_ = true;
 }
@@ -356,6 +369,16 @@ void App::reload() {
   config_.sample_clock = c.sample_clock;
   config_.silence_s = c.silence_s;
   config_.log_level = c.log_level;
+  if (c.max_page_count != config_.max_page_count) {
+    // A quota raised (or lifted) on reload lets a store that hit it commit its backlog.
+    if (auto cap = store_->set_max_page_count(c.max_page_count); cap) {
+      config_.max_page_count = c.max_page_count;
+      log::notice("daemon", "reload: store.max_page_count = {} (in force: {})", c.max_page_count,
+                  *cap);
+    } else {
+      log::error("daemon", "reload: store.max_page_count: {}", cap.error().describe());
+    }
+  }
   log::notice("daemon", "reload: reopening the device ({})", config_.port);
   ingest_->reopen(ingest_options(config_));
   notify::ready();

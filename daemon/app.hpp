@@ -96,6 +96,9 @@ class App : public server::ServerHooks {
   std::string device_port_;
   AppCounters counters_;
   bool flush_failing_ = false;
+  // The details of a store_error event that could not be written (the disk was full too), to
+  // be recorded once a flush succeeds again; empty: none.
+  std::string unrecorded_store_error_;
   bool stopping_ = false;
 };
 

@@ -26,6 +26,7 @@ const char* const kFileOptions[][2] = {
     {"device.silence_s", "seconds without a frame before a 'silent' event"},
     {"store.db", "SQLite database path"},
     {"store.flush_interval_s", "seconds between store flushes (<= 1)"},
+    {"store.max_page_count", "cap of the database in pages, 0 for none"},
     {"site.station", "station name"},
     {"site.name", "site name"},
     {"site.height_m", "sensor height in m"},
@@ -57,6 +58,7 @@ const char* const kFileOptions[][2] = {
     {"server.max_rate_hz", "highest subscription rate"},
     {"server.max_message_bytes", "largest client message"},
     {"server.queue_frames", "frames queued per client"},
+    {"server.send_buffer_frames", "kernel send buffer per client, in frames (0: autotuned)"},
     {"log.level", "error | warning | notice | info | debug"},
 };
 
@@ -187,6 +189,7 @@ Expected<Config, ConfigError> build(const Source& src, std::string config_path,
   if (auto v = src.get("store.db")) c.db_path = *v;
   if (c.db_path.empty()) return unexpected(invalid("store.db: empty"));
   WINDLOG_TRY(read_number(src, "store.flush_interval_s", c.flush_interval_s, 0.01, 1.0));
+  WINDLOG_TRY(read_number(src, "store.max_page_count", c.max_page_count, 0, 4294967294.0));
 
   if (auto v = src.get("site.station")) c.station = *v;
   if (auto v = src.get("site.name")) c.site = *v;
@@ -276,6 +279,7 @@ Expected<Config, ConfigError> build(const Source& src, std::string config_path,
   }
   WINDLOG_TRY(read_number(src, "server.max_message_bytes", l.max_message_bytes, 64, 65536));
   WINDLOG_TRY(read_number(src, "server.queue_frames", l.queue_frames, 1, 1024));
+  WINDLOG_TRY(read_number(src, "server.send_buffer_frames", c.send_buffer_frames, 0, 1024));
 
   if (auto v = src.get("log.level")) {
     if (!log::parse_level(*v, c.log_level)) {
@@ -294,6 +298,13 @@ struct Parsed {
 
 Expected<Parsed, ConfigError> parse_cli(const std::vector<std::string>& args) {
   Parsed p;
+  // The Boost what() hang of percent_in_name() below, for flags: no option name contains '%'.
+  for (const auto& a : args) {
+    const std::string flag = a.substr(0, a.find('='));
+    if (!flag.empty() && flag[0] == '-' && flag.find('%') != std::string::npos) {
+      return unexpected(ConfigError{ConfigErrorCode::kUsage, flag + ": '%' in an option name"});
+    }
+  }
   try {
     po::store(po::command_line_parser(args).options(cli_description()).run(), p.cli);
   } catch (const po::error& e) {
@@ -308,18 +319,47 @@ Expected<Parsed, ConfigError> parse_cli(const std::vector<std::string>& args) {
   return p;
 }
 
-Expected<po::variables_map, ConfigError> parse_file(const std::string& path) {
+// Boost 1.74's error::what() replaces "%placeholder%"s in its message with the offending text
+// and never returns when that text contains the placeholder itself, e.g. an unknown key
+// "a%original_token%" (found by fuzz/fuzz_config).
+// No section or option name contains '%', so such a line is refused before Boost sees it.
+// (Boost strips comments from the first '#', as here.)
+std::optional<std::string> percent_in_name(const std::string& text) {
+  std::istringstream lines(text);
+  std::string line;
+  for (int n = 1; std::getline(lines, line); ++n) {
+    const std::string_view content = std::string_view(line).substr(0, line.find('#'));
+    if (content.substr(0, content.find('=')).find('%') != std::string_view::npos) {
+      return "line " + std::to_string(n) + ": '%' in a section or option name";
+    }
+  }
+  return std::nullopt;
+}
+
+// name labels the errors (the file's path).
+Expected<po::variables_map, ConfigError> parse_text(const std::string& text,
+                                                    const std::string& name) {
   po::variables_map vm;
-  if (path.empty()) return vm;
-  std::ifstream in(path);
-  if (!in)
-    return unexpected(ConfigError{ConfigErrorCode::kFile, "cannot read config file " + path});
+  if (auto bad = percent_in_name(text)) {
+    return unexpected(ConfigError{ConfigErrorCode::kFile, name + ": " + *bad});
+  }
+  std::istringstream in(text);
   try {
     po::store(po::parse_config_file(in, file_description(), /*allow_unregistered=*/false), vm);
   } catch (const po::error& e) {
-    return unexpected(ConfigError{ConfigErrorCode::kFile, path + ": " + e.what()});
+    return unexpected(ConfigError{ConfigErrorCode::kFile, name + ": " + e.what()});
   }
   return vm;
+}
+
+Expected<po::variables_map, ConfigError> parse_file(const std::string& path) {
+  if (path.empty()) return po::variables_map{};
+  std::ifstream in(path);
+  if (!in)
+    return unexpected(ConfigError{ConfigErrorCode::kFile, "cannot read config file " + path});
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_text(text.str(), path);
 }
 
 }  // namespace
@@ -381,6 +421,13 @@ Expected<Invocation, ConfigError> parse_invocation(const std::vector<std::string
   if (!config) return unexpected(config.error());
   inv.config = std::move(*config);
   return inv;
+}
+
+Expected<Config, ConfigError> parse_config_text(std::string_view text,
+                                                const std::string& default_web_root) {
+  auto file = parse_text(std::string(text), "<config text>");
+  if (!file) return unexpected(file.error());
+  return build(Source(po::variables_map{}, std::move(*file)), "", default_web_root);
 }
 
 Expected<Config, ConfigError> reload_config(const Invocation& inv,

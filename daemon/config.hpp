@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/expected.hpp"
@@ -26,6 +27,9 @@ struct Config {
   // [store]
   std::string db_path = "/var/lib/windlogd/windlog.db";
   double flush_interval_s = 1;  // at most 1 s, so a crash loses at most ~1 s of samples
+  // Cap of the database file in pages (PRAGMA max_page_count): a disk quota, and the fault
+  // suite's "disk full" where no small filesystem can be mounted. 0: no cap. Live on SIGHUP.
+  std::int64_t max_page_count = 0;
   // [site]
   std::string station = "am4204";
   std::string site;
@@ -54,6 +58,7 @@ struct Config {
   std::string token;
   std::string web_root;
   int max_connections = 1024;
+  int send_buffer_frames = 2;  // SO_SNDBUF per subscriber, in its frames; 0: kernel autotuning
   protocol::Limits limits;
   // [log]
   log::Level log_level = log::Level::kInfo;
@@ -85,6 +90,11 @@ inline constexpr const char* kDefaultConfigPath = "/etc/windlogd/windlogd.conf";
 // default_web_root fills server.web_root when the option is not set.
 Expected<Invocation, ConfigError> parse_invocation(const std::vector<std::string>& args,
                                                    const std::string& default_web_root);
+
+// The contents of a config file alone (no command line, no file system), validated as
+// parse_invocation() validates them; config_path is "". For tests and fuzzing.
+Expected<Config, ConfigError> parse_config_text(std::string_view text,
+                                                const std::string& default_web_root);
 
 // Re-read for SIGHUP: same arguments, fresh file contents.
 Expected<Config, ConfigError> reload_config(const Invocation& inv,

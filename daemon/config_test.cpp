@@ -43,6 +43,7 @@ TEST_F(ConfigTest, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(c.default_speed_ms, 3.81);  // case1's U
   EXPECT_EQ(c.terrain, "suburban");
   EXPECT_EQ(c.web_root, kWebRoot);
+  EXPECT_EQ(c.send_buffer_frames, 2);  // docs/operations.md, limits
   EXPECT_EQ(inv->action, Action::kRun);
 }
 
@@ -50,7 +51,7 @@ TEST_F(ConfigTest, FileValuesAndCommandLineOverrides) {
   write(
       "[device]\nport = /dev/ttyUSB3\nsample_clock = frames\n"
       "[site]\nheight_m = 2.5\nterrain = city\n"
-      "[server]\nlisten = 127.0.0.1:9000\nmax_clients = 7\n");
+      "[server]\nlisten = 127.0.0.1:9000\nmax_clients = 7\nsend_buffer_frames = 0\n");
   auto inv = parse({"--port", "/dev/anemometer", "--server.max_clients=9", "--check-config"});
   ASSERT_TRUE(inv) << inv.error().message;
   const Config& c = inv->config;
@@ -63,6 +64,7 @@ TEST_F(ConfigTest, FileValuesAndCommandLineOverrides) {
   EXPECT_EQ(c.alpha, 0.33);
   EXPECT_EQ(c.listen_port, 9000);
   EXPECT_EQ(c.limits.max_clients, 9);  // dotted flag beats the file
+  EXPECT_EQ(c.send_buffer_frames, 0);  // 0: the kernel autotunes
 }
 
 TEST_F(ConfigTest, RoughnessOnTheCommandLineReplacesTheFilesTerrain) {
@@ -94,6 +96,8 @@ TEST_F(ConfigTest, EveryBadValueIsNamed) {
       {"", {"--server.max_rate_hz", "100"}, "server.max_rate_hz"},
       {"", {"--server.allow_remote", "maybe"}, "server.allow_remote"},
       {"", {"--log.level", "loud"}, "log.level"},
+      {"", {"--server.send_buffer_frames", "-1"}, "server.send_buffer_frames"},
+      {"", {"--server.send_buffer_frames", "2000"}, "server.send_buffer_frames"},
       {"[nosuch]\nkey = 1\n", {}, "nosuch.key"},
   };
   for (const auto& c : cases) {
@@ -131,6 +135,23 @@ TEST(ListenAddress, ParsesV4V6AndLoopback) {
   EXPECT_FALSE(parse_listen("[::]:80")->loopback);
   EXPECT_FALSE(parse_listen("192.168.1.2:80")->loopback);
   EXPECT_FALSE(parse_listen("::1:80"));
+}
+
+// Boost.ProgramOptions' error text never returns for a name containing its own placeholder
+// (found by fuzz/fuzz_config); such names are refused up front. Without the guard these hang.
+TEST(ConfigText, PercentInANameIsAnErrorNotAHang) {
+  for (const char* text : {"a%original_token% = 1\n", "[s%original_token%]\nb = 1\n"}) {
+    auto c = parse_config_text(text, "/web");
+    ASSERT_FALSE(c) << text;
+    EXPECT_NE(c.error().message.find("'%' in a section or option name"), std::string::npos);
+  }
+  auto inv = parse_invocation({"--bogus%original_token%"}, "/web");
+  ASSERT_FALSE(inv);
+  EXPECT_EQ(inv.error().code, ConfigErrorCode::kUsage);
+  // '%' stays allowed in values.
+  auto token = parse_config_text("[server]\ntoken = a%original_token%b\n", "/web");
+  ASSERT_TRUE(token) << token.error().message;
+  EXPECT_EQ(token->token, "a%original_token%b");
 }
 
 }  // namespace

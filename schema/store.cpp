@@ -107,6 +107,20 @@ Connection& Store::connection() {
   return *state_->conn;
 }
 
+Result<std::int64_t> Store::set_max_page_count(std::int64_t pages) {
+  if (auto w = check_writable(*state_, "set_max_page_count"); !w) {
+    return Unexpected<StoreError>{w.error()};
+  }
+  constexpr std::int64_t kSqliteMaxPages = 4294967294;  // SQLite's own ceiling
+  auto st = state_->conn->prepare("PRAGMA max_page_count = " +
+                                  std::to_string(pages > 0 ? pages : kSqliteMaxPages));
+  if (!st) return Unexpected<StoreError>{st.error()};
+  auto row = (*st)->step();
+  if (!row) return Unexpected<StoreError>{row.error()};
+  if (!*row) return store_error(StoreErrc::kIo, "max_page_count: no answer", path());
+  return (*st)->column_int64(0);
+}
+
 Result<std::string> Store::integrity_check() {
   auto st = state_->conn->prepare("PRAGMA integrity_check");
   if (!st) return Unexpected<StoreError>{st.error()};

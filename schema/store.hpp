@@ -120,6 +120,10 @@ class Store {
   // Starts loading a new session inside one transaction; see bulk_import.hpp.
   Result<BulkImport> begin_import(const SessionInfo& info);
 
+  // Writer only: sets PRAGMA max_page_count (0: no cap, i.e. SQLite's maximum). SQLite never
+  // lowers the cap below the current size; returns the cap in force.
+  Result<std::int64_t> set_max_page_count(std::int64_t pages);
+
   // "ok", or SQLite's list of problems (PRAGMA integrity_check).
   Result<std::string> integrity_check();
 

@@ -14,3 +14,13 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/windlogd.service
 install(FILES 60-windlogd.rules DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/udev/rules.d)
 install(FILES windlogd.conf DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/windlogd)
 install(FILES windlogd.conf DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME windlogd.conf.example)
+
+# Issue #8: the unit's systemd-analyze exposure must stay at 2.0 or better (--threshold is the
+# exposure x 10; the command exits non-zero above it). --offline reads the file, not a running
+# manager, so this works in CI without systemd as PID 1.
+find_program(SYSTEMD_ANALYZE systemd-analyze)
+if(WINDLOG_BUILD_TESTS AND SYSTEMD_ANALYZE)
+  add_test(NAME systemd_unit_security
+    COMMAND ${SYSTEMD_ANALYZE} security --offline=yes --threshold=20 --no-pager
+            ${CMAKE_CURRENT_SOURCE_DIR}/windlogd.service)
+endif()

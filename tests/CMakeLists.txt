@@ -10,3 +10,5 @@ foreach(t daemon_ingest_test daemon_stream_test daemon_psd_test daemon_auth_test
     set_property(SOURCE ${sources} APPEND PROPERTY COMPILE_OPTIONS -Wno-null-dereference)
   endif()
 endforeach()
+# The fault suite (issue #8): label `fault`, short sizes under ctest, full with scripts/faults.
+add_subdirectory(fault)

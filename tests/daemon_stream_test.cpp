@@ -183,11 +183,16 @@ TEST_F(DaemonStream, JsonApiAnswersAndStaticFilesRefuseTraversal) {
   auto sessions = get_json(station_->port, "/api/sessions");
   ASSERT_TRUE(sessions && sessions->is_array() && !sessions->empty());
   const auto id = (*sessions)[0]["id"].get<long>();
-  ASSERT_TRUE(
-      wait_until([&] { return (*get_json(station_->port, "/api/status"))["samples"] > 5; }, 10s));
-  auto samples = get_json(station_->port, "/api/sessions/" + std::to_string(id) + "/samples");
-  ASSERT_TRUE(samples);
-  EXPECT_FALSE((*samples)["t_ms"].empty());
+  // /api/status counts samples as they are ingested; /samples reads the store, which commits
+  // once per store.flush_interval_s, so the first rows can trail the count by that interval.
+  const std::string samples_url = "/api/sessions/" + std::to_string(id) + "/samples";
+  std::optional<nlohmann::json> samples;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        samples = get_json(station_->port, samples_url);
+        return samples && (*samples)["t_ms"].size() > 5;
+      },
+      10s));
   EXPECT_EQ((*samples)["t_ms"].size(), (*samples)["speed_ms"].size());
   EXPECT_TRUE(get_json(station_->port, "/api/sessions/" + std::to_string(id) + "/fits"));
   EXPECT_EQ(http_get(station_->port, "/api/sessions/999999/fits")->status, 404u);

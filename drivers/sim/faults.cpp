@@ -23,6 +23,8 @@ Expected<double, FaultParseError> number(std::string_view key, std::string_view 
 }
 
 constexpr char kLetters[] = "xXoOlI?";
+// A burst is written in one call: keep it far below what a pty takes within the write timeout.
+constexpr int kMaxNoiseMeanBytes = 1 << 20;
 
 bool allowed_noise(std::uint8_t b) {
   return b != lutron::kStx && b != lutron::kCr && !(b >= '0' && b <= '9');
@@ -50,14 +52,21 @@ Expected<FaultSpec, FaultParseError> parse_faults(std::string_view text) {
     if (key == "corrupt") slot = &spec.corrupt_p;
     if (key == "split") slot = &spec.split_p;
     if (key == "drop") slot = &spec.drop_p;
-    if (key == "disconnect-every") {
+    if (key == "noise") {
+      if (*v < 0 || *v > kMaxNoiseMeanBytes) {
+        return unexpected(FaultParseError{"--faults: noise is a mean byte count in [0, " +
+                                          std::to_string(kMaxNoiseMeanBytes) + "]"});
+      }
+      spec.noise_mean_bytes = *v;
+    } else if (key == "disconnect-every") {
       if (*v <= 0) {
         return unexpected(FaultParseError{"--faults: disconnect-every must be > 0 seconds"});
       }
       spec.disconnect_every_s = *v;
     } else if (slot == nullptr) {
-      return unexpected(FaultParseError{"--faults: unknown fault '" + std::string(key) +
-                                        "' (garbage, corrupt, split, drop, disconnect-every)"});
+      return unexpected(
+          FaultParseError{"--faults: unknown fault '" + std::string(key) +
+                          "' (garbage, corrupt, split, drop, noise, disconnect-every)"});
     } else if (*v < 0 || *v > 1) {
       return unexpected(
           FaultParseError{"--faults: " + std::string(key) + " is a probability in [0, 1]"});
@@ -107,6 +116,16 @@ std::vector<std::uint8_t> FaultInjector::garbage() {
     const auto b = static_cast<std::uint8_t>(byte(rng_));
     if (allowed_noise(b)) out.push_back(b);
   }
+  return out;
+}
+
+std::vector<std::uint8_t> FaultInjector::noise() {
+  std::vector<std::uint8_t> out;
+  if (spec_.noise_mean_bytes <= 0) return out;
+  const auto max_len = static_cast<std::size_t>(std::llround(2 * spec_.noise_mean_bytes));
+  out.resize(std::uniform_int_distribution<std::size_t>(0, max_len)(rng_));
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (auto& b : out) b = static_cast<std::uint8_t>(byte(rng_));
   return out;
 }
 

@@ -27,7 +27,7 @@ TEST(ParseFaults, AllKeysAnyOrder) {
 }
 
 TEST(ParseFaults, RejectsWithAMessage) {
-  for (const char* bad : {"garbage", "garbage=x", "garbage=1.5", "drop=-0.1", "noise=0.1",
+  for (const char* bad : {"garbage", "garbage=x", "garbage=1.5", "drop=-0.1", "noise=-1", "hum=0.1",
                           "disconnect-every=0", "garbage=0.1,", "=0.3"}) {
     auto f = parse_faults(bad);
     ASSERT_FALSE(f) << bad;
@@ -65,6 +65,40 @@ TEST(FaultInjector, CorruptFramesAreRejectedOnceAndNeverSwallowAGoodFrame) {
     ASSERT_EQ(p.counters().rejected(), 1u) << "trial " << trial;
   }
   for (int m = 0; m < 4; ++m) EXPECT_GT(modes_seen[m], 100) << m;
+}
+
+// Line noise is any byte value (unlike garbage), bursts average the requested length, and a
+// genuine frame after a burst always decodes: its STX restarts whatever the noise opened.
+TEST(FaultInjector, LineNoiseIsAnyByteAndNeverSwallowsAGoodFrame) {
+  constexpr double kMeanBytes = 64;
+  constexpr double kMeanTolerance = 0.05;  // relative, over kTrials bursts
+  constexpr int kTrials = 4000;
+  auto spec = parse_faults("noise=64");
+  ASSERT_TRUE(spec) << spec.error().message;
+  EXPECT_EQ(spec->noise_mean_bytes, kMeanBytes);
+  FaultInjector inj(*spec, 9);
+  const auto good = lutron::encode_value('1', *lutron::unit_by_name("m/s"), 3.81, 2)->frame;
+  bool seen[256] = {};
+  std::size_t total = 0;
+  std::vector<std::uint8_t> stream;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const auto burst = inj.noise();
+    total += burst.size();
+    for (auto b : burst) seen[b] = true;
+    stream.insert(stream.end(), burst.begin(), burst.end());
+    stream.insert(stream.end(), good.begin(), good.end());
+  }
+  EXPECT_NEAR(static_cast<double>(total) / kTrials, kMeanBytes, kMeanBytes * kMeanTolerance);
+  EXPECT_TRUE(seen[lutron::kStx] && seen[lutron::kCr] && seen['4']);
+  lutron::FrameParser p;
+  int decoded = 0;
+  p.feed(stream, [&](const lutron::Reading& r) {
+    ++decoded;
+    EXPECT_EQ(r.value, 3.81);
+  });
+  p.finish();
+  EXPECT_EQ(decoded, kTrials);
+  EXPECT_EQ(FaultInjector(FaultSpec{}, 9).noise().size(), 0u);
 }
 
 TEST(FaultInjector, SameSeedSameDecisions) {

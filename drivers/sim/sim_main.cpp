@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
       ("loop", po::bool_switch(&loop), "replay --csv/--session forever")
       ("speed", po::value(&speed_ms)->default_value(3.0), "constant speed, m/s (no other source)")
       ("temp", po::value(&temp_c)->default_value(20.0), "temperature, degC (unless replayed)")
-      ("faults", po::value(&faults), "garbage=P,corrupt=P,split=P,drop=P,disconnect-every=S")
+      ("faults", po::value(&faults), "garbage=P,corrupt=P,split=P,drop=P,noise=N,disconnect-every=S")
       ("log", po::value(&opt.log_path), "JSON lines of every frame sent and fault injected");
   // clang-format on
   po::variables_map vm;

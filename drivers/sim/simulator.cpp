@@ -223,6 +223,13 @@ class Simulator {
       log_fault({{"kind", "drop"}, {"frame", describe(f)}}, pair);
       return true;
     }
+    if (const auto burst = faults_.noise(); !burst.empty()) {
+      // Not logged as hex: a noise run of megabytes would double the log.
+      const auto w = write(burst);
+      if (w == WriteResult::kError) return false;
+      log_fault({{"kind", w == WriteResult::kOk ? "noise" : "overrun"}, {"bytes", burst.size()}},
+                pair);
+    }
     const auto noise = faults_.garbage();
     if (!noise.empty()) {
       const auto w = write(noise);
