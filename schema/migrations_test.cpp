@@ -152,7 +152,7 @@ class RefusedFile : public ::testing::TestWithParam<RefusedCase> {};
 
 // Builds the file named by the case; returns its path.
 std::string build_refused(const ScratchDir& dir, const std::string& name) {
-  const std::string path = dir.file(name + ".db");
+  std::string path = dir.file(name + ".db");
   if (name == "foreign") {
     raw_exec(path, "CREATE TABLE contacts (name TEXT); INSERT INTO contacts VALUES ('x');");
   } else if (name == "foreign_wal") {

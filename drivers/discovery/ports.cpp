@@ -105,18 +105,18 @@ const std::string& stable_path(const PortInfo& port) {
   return port.by_id.empty() ? port.path : port.by_id;
 }
 
-std::string describe_port(const PortInfo& p) {
-  std::string s = stable_path(p);
+std::string describe_port(const PortInfo& port) {
+  std::string s = stable_path(port);
   std::string extra;
   auto add = [&](const std::string& part) {
     if (part.empty()) return;
     if (!extra.empty()) extra += ' ';
     extra += part;
   };
-  if (!p.by_id.empty()) add("-> " + p.path);
-  if (p.usb_id) add(p.usb_id->str());
-  add(p.description);
-  if (!p.serial.empty()) add("serial " + p.serial);
+  if (!port.by_id.empty()) add("-> " + port.path);
+  if (port.usb_id) add(port.usb_id->str());
+  add(port.description);
+  if (!port.serial.empty()) add("serial " + port.serial);
   if (!extra.empty()) s += " (" + extra + ")";
   return s;
 }

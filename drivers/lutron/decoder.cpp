@@ -17,31 +17,31 @@ std::string_view display_name(char display) {
   return "unknown";
 }
 
-Expected<Reading, FrameOutcome> decode(const RawFrame& f) {
-  if (f[kPosStx] != kStx || f[kPosConstant] != kConstant || f[kPosCr] != kCr) {
+Expected<Reading, FrameOutcome> decode(const RawFrame& frame) {
+  if (frame[kPosStx] != kStx || frame[kPosConstant] != kConstant || frame[kPosCr] != kCr) {
     return unexpected(FrameOutcome::kBadFraming);
   }
   Reading r;
-  r.display = static_cast<char>(f[kPosDisplay]);
+  r.display = static_cast<char>(frame[kPosDisplay]);
   if (r.display != kDisplayUpper && r.display != kDisplayLower) {
     return unexpected(FrameOutcome::kBadDisplay);
   }
-  r.unit_code = {static_cast<char>(f[kPosUnit]), static_cast<char>(f[kPosUnit + 1])};
+  r.unit_code = {static_cast<char>(frame[kPosUnit]), static_cast<char>(frame[kPosUnit + 1])};
   const auto unit = unit_by_code(r.unit_code);
   if (!unit) return unexpected(FrameOutcome::kUnknownUnit);
   r.unit = *unit;
 
-  if (!is_digit(f[kPosPolarity]) || !is_digit(f[kPosDecimals])) {
+  if (!is_digit(frame[kPosPolarity]) || !is_digit(frame[kPosDecimals])) {
     return unexpected(FrameOutcome::kNonDigit);
   }
   for (std::size_t i = 0; i < kReadingDigits; ++i) {
-    const std::uint8_t c = f[kPosReading + i];
+    const std::uint8_t c = frame[kPosReading + i];
     if (!is_digit(c)) return unexpected(FrameOutcome::kNonDigit);
     r.digits = r.digits * 10 + static_cast<std::uint32_t>(c - '0');
   }
-  const int polarity = f[kPosPolarity] - '0';
+  const int polarity = frame[kPosPolarity] - '0';
   if (polarity > 1) return unexpected(FrameOutcome::kBadPolarity);
-  r.decimals = f[kPosDecimals] - '0';
+  r.decimals = frame[kPosDecimals] - '0';
   if (r.decimals > kMaxDecimals) return unexpected(FrameOutcome::kBadDecimals);
 
   // digits / 10^d is one correctly rounded division, so it equals the parse of the decimal

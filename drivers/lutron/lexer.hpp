@@ -26,9 +26,11 @@
 namespace windlog::lutron {
 
 struct LexEvent {
-  FrameOutcome outcome;    // kOk, kBadLength or kBadFraming
-  RawFrame frame{};        // the frame when outcome == kOk
-  std::size_t length = 0;  // bytes consumed by this candidate (16 for kOk and kBadFraming)
+  FrameOutcome outcome;  // kOk, kBadLength or kBadFraming
+  RawFrame frame{};      // the frame when outcome == kOk
+  // Bytes consumed by this candidate: 16 for kOk; 16..kMaxOverlong for kBadFraming (over-long
+  // ones); 1..15 or 17..kMaxOverlong for kBadLength.
+  std::size_t length = 0;
 };
 
 // How far past byte 16 an over-long candidate is followed, looking for its CR.
