@@ -137,7 +137,7 @@ Summary summarise(const std::vector<float>& values) {
   Summary s;
   if (values.empty()) return s;
   double sum = 0;
-  s.max = values.front();
+  s.max = static_cast<double>(values.front());
   for (float x : values) {
     sum += static_cast<double>(x);
     s.max = std::max(s.max, static_cast<double>(x));

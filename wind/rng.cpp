@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "wind/rng_ziggurat.hpp"
+#include "wind/xoshiro_lanes.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -116,8 +117,7 @@ NormalGenerator NormalGenerator::for_stream(std::uint64_t seed, std::uint64_t st
 
 namespace {
 
-// Eight lanes as one GCC/Clang vector (lowered to whatever the baseline ISA offers).
-using U64x8 = std::uint64_t __attribute__((vector_size(64)));
+using detail::U64x8;
 
 // The fast path of one block, portable version: kBlock raw words from the lanes (lane l makes
 // values l, l + 8, ...), then u * x[i] and the fast-path test |u| < r[i]. reject[j / 8] gets bit
@@ -127,27 +127,15 @@ void fast_block_generic(std::uint64_t* __restrict state, const double* __restric
                         double* __restrict out, std::uint8_t* __restrict reject) {
   constexpr std::size_t lanes = NormalGenerator::kLanes;
   static_assert(sizeof(U64x8) == lanes * sizeof(std::uint64_t));
-  U64x8 s0, s1, s2, s3;
-  std::memcpy(&s0, state, sizeof s0);
-  std::memcpy(&s1, state + lanes, sizeof s1);
-  std::memcpy(&s2, state + 2 * lanes, sizeof s2);
-  std::memcpy(&s3, state + 3 * lanes, sizeof s3);
+  static_assert(lanes == detail::kXoshiroLanes);
+  detail::XoshiroLanes x;
+  x.load(state);
   for (std::size_t j = 0; j < NormalGenerator::kBlock; j += lanes) {
-    const U64x8 sum = s0 + s3;
-    const U64x8 result = ((sum << 23) | (sum >> 41)) + s0;
+    U64x8 result;
+    x.next(result);
     std::memcpy(bits + j, &result, sizeof result);
-    const U64x8 t = s1 << 17;
-    s2 ^= s0;
-    s3 ^= s1;
-    s1 ^= s2;
-    s0 ^= s3;
-    s2 ^= t;
-    s3 = (s3 << 45) | (s3 >> 19);
   }
-  std::memcpy(state, &s0, sizeof s0);
-  std::memcpy(state + lanes, &s1, sizeof s1);
-  std::memcpy(state + 2 * lanes, &s2, sizeof s2);
-  std::memcpy(state + 3 * lanes, &s3, sizeof s3);
+  x.store(state);
   for (std::size_t j = 0; j < NormalGenerator::kBlock; j += lanes) {
     std::uint8_t mask = 0;
     for (std::size_t l = 0; l < lanes; ++l) {

@@ -7,6 +7,7 @@
 
 #include "wind/rng.hpp"
 #include "wind/rng_ziggurat.hpp"
+#include "wind/xoshiro_lanes.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -55,7 +56,7 @@ inline float signed_unit(std::uint32_t bits) {
   return std::bit_cast<float>(kUniformBase | ((bits >> kIndexBits) << kUniformShift)) - 3.0f;
 }
 
-using U64x8 = std::uint64_t __attribute__((vector_size(64)));
+using detail::U64x8;
 constexpr std::size_t kLanes = FloatNormalGenerator::kLanes;
 constexpr std::size_t kBlock = FloatNormalGenerator::kBlock;
 constexpr std::size_t kWordsPerBlock = kBlock / 2;
@@ -64,30 +65,18 @@ constexpr std::size_t kPerVector = 16;  // values per 512-bit step (8 words)
 // One block's raw 32-bit draws: value 2m is the low half of word m, 2m + 1 its high half, word m
 // coming from lane m % 8.
 void draw_words(std::uint64_t* __restrict state, std::uint32_t* __restrict bits) {
-  U64x8 s0, s1, s2, s3;
-  std::memcpy(&s0, state, sizeof s0);
-  std::memcpy(&s1, state + kLanes, sizeof s1);
-  std::memcpy(&s2, state + 2 * kLanes, sizeof s2);
-  std::memcpy(&s3, state + 3 * kLanes, sizeof s3);
+  static_assert(kLanes == detail::kXoshiroLanes);
+  detail::XoshiroLanes x;
+  x.load(state);
   for (std::size_t m = 0; m < kWordsPerBlock; m += kLanes) {
-    const U64x8 sum = s0 + s3;
-    const U64x8 result = ((sum << 23) | (sum >> 41)) + s0;
+    U64x8 result;
+    x.next(result);
     for (std::size_t l = 0; l < kLanes; ++l) {
       bits[2 * (m + l)] = static_cast<std::uint32_t>(result[l]);
       bits[2 * (m + l) + 1] = static_cast<std::uint32_t>(result[l] >> 32);
     }
-    const U64x8 t = s1 << 17;
-    s2 ^= s0;
-    s3 ^= s1;
-    s1 ^= s2;
-    s0 ^= s3;
-    s2 ^= t;
-    s3 = (s3 << 45) | (s3 >> 19);
   }
-  std::memcpy(state, &s0, sizeof s0);
-  std::memcpy(state + kLanes, &s1, sizeof s1);
-  std::memcpy(state + 2 * kLanes, &s2, sizeof s2);
-  std::memcpy(state + 3 * kLanes, &s3, sizeof s3);
+  x.store(state);
 }
 
 // The fast path of one block, portable version. reject[j / 16] gets bit j % 16 set where value j
