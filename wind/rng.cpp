@@ -173,14 +173,7 @@ __attribute__((target("avx512f"))) void fast_block_avx512(std::uint64_t* __restr
   const __m512d three = _mm512_set1_pd(3.0);
   const __m512i abs_mask = _mm512_set1_epi64(0x7fffffffffffffffLL);
   for (std::size_t j = 0; j < NormalGenerator::kBlock; j += lanes) {
-    const __m512i result = _mm512_add_epi64(_mm512_rol_epi64(_mm512_add_epi64(s0, s3), 23), s0);
-    const __m512i t = _mm512_slli_epi64(s1, 17);
-    s2 = _mm512_xor_si512(s2, s0);
-    s3 = _mm512_xor_si512(s3, s1);
-    s1 = _mm512_xor_si512(s1, s2);
-    s0 = _mm512_xor_si512(s0, s3);
-    s2 = _mm512_xor_si512(s2, t);
-    s3 = _mm512_rol_epi64(s3, 45);
+    const __m512i result = detail::xoshiro_next_avx512(s0, s1, s2, s3);
     _mm512_storeu_si512(bits + j, result);
     const __m512i index = _mm512_and_si512(result, index_mask);
     const __m512d u = _mm512_sub_pd(

@@ -123,14 +123,7 @@ __attribute__((target("avx512f"))) void fast_block_avx512_impl(
   const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
   const auto* pairs = reinterpret_cast<const long long*>(t.pair.data());
   for (std::size_t j = 0; j < kBlock; j += kPerVector) {
-    const __m512i result = _mm512_add_epi64(_mm512_rol_epi64(_mm512_add_epi64(s0, s3), 23), s0);
-    const __m512i tt = _mm512_slli_epi64(s1, 17);
-    s2 = _mm512_xor_si512(s2, s0);
-    s3 = _mm512_xor_si512(s3, s1);
-    s1 = _mm512_xor_si512(s1, s2);
-    s0 = _mm512_xor_si512(s0, s3);
-    s2 = _mm512_xor_si512(s2, tt);
-    s3 = _mm512_rol_epi64(s3, 45);
+    const __m512i result = detail::xoshiro_next_avx512(s0, s1, s2, s3);
     _mm512_storeu_si512(bits + j, result);
     const __m512i index = _mm512_and_si512(result, index_mask);
     const __m512i lo = _mm512_i32gather_epi64(_mm512_castsi512_si256(index), pairs, 8);

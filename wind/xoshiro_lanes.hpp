@@ -7,6 +7,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#endif
 
 namespace windlog::wind::detail {
 
@@ -43,5 +46,28 @@ struct XoshiroLanes {
     s3 = (s3 << 45) | (s3 >> 19);
   }
 };
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// The same step on AVX-512 registers, for the intrinsic fast paths (GCC only, as they are).
+// GCC 12's _mm512_rol_epi64 trips -Wuninitialized on its internal undefined vector.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+[[gnu::target("avx512f"), gnu::always_inline]] inline __m512i xoshiro_next_avx512(__m512i& s0,
+                                                                                  __m512i& s1,
+                                                                                  __m512i& s2,
+                                                                                  __m512i& s3) {
+  const __m512i result = _mm512_add_epi64(_mm512_rol_epi64(_mm512_add_epi64(s0, s3), 23), s0);
+  const __m512i t = _mm512_slli_epi64(s1, 17);
+  s2 = _mm512_xor_si512(s2, s0);
+  s3 = _mm512_xor_si512(s3, s1);
+  s1 = _mm512_xor_si512(s1, s2);
+  s0 = _mm512_xor_si512(s0, s3);
+  s2 = _mm512_xor_si512(s2, t);
+  s3 = _mm512_rol_epi64(s3, 45);
+  return result;
+}
+#pragma GCC diagnostic pop
+#endif
 
 }  // namespace windlog::wind::detail
