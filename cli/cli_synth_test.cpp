@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -128,7 +129,8 @@ TEST(CliSynth, MeasuredLowBandIsSharedByEveryPoint) {
     for (int k = 0; k < 1024; ++k)  // a 2 m/s swell at 5/1024 Hz, far below the cut-off
       m << k << "," << 3.81 + 2.0 * std::sin(2 * std::numbers::pi * 5 * k / 1024.0) << "\n";
   }
-  const std::string base = "--preset case1 --points 2 --samples 2048 --dt 0.5 --out ";
+  // Independent points, so that only Step 3 can make them correlated.
+  const std::string base = "--preset case1 --coherence none --points 2 --samples 2048 --dt 0.5 --out ";
   ASSERT_EQ(synth("--lowcut 0.03 --measured " + measured + " " + base + dir.file("s.csv")), 0);
   ASSERT_EQ(synth(base + dir.file("n.csv")), 0);
   const Csv shared = read_csv(dir.file("s.csv")), alone = read_csv(dir.file("n.csv"));
@@ -151,9 +153,64 @@ TEST(CliSynth, BadArgumentsExitWithUsageCode) {
   EXPECT_EQ(synth("--preset case1 --lowcut 0.02" + out), 2);
   EXPECT_EQ(synth("--preset case1 --lowcut 0.02 --measured " + dir.file("none.csv") + out), 2);
   EXPECT_EQ(synth("--preset case1"), 2);  // --out is required
+  EXPECT_EQ(synth("--preset case1 --coherence vonkarman" + out), 2);
+  EXPECT_EQ(synth("--preset case1 --decay -1,2" + out), 2);
+  EXPECT_EQ(synth("--preset case1 --decay nan,2" + out), 2);
+  EXPECT_EQ(synth("--preset case1 --decay 10" + out), 2);
+  EXPECT_EQ(synth("--preset case1 --coherence iec --decay 10,6" + out), 2);
+  EXPECT_EQ(synth("--preset case1 --lateral torus" + out), 2);
+  EXPECT_EQ(synth("--preset case1 --spacing 0" + out), 2);
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.csv")));
   // An unwritable output is a runtime failure, not a usage error.
   EXPECT_EQ(synth("--preset case1 --out " + dir.file("no/such/dir.csv")), 1);
+}
+
+// stderr of `windlog synth ARGS` (stdout discarded), and its exit status.
+int synth_stderr(const std::string& args, const TempDir& dir, std::string& err) {
+  const std::string path = dir.file("stderr.txt");
+  const std::string cmd = kWindlog + " synth " + args + " 2>" + path + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(path);
+  err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The plumbing of --coherence (its statistics are tested in wind/): on by default, so
+// neighbouring points 0.5 m apart share their gusts; none makes them independent again.
+TEST(CliSynth, CoherenceIsOnByDefaultAndNoneMakesPointsIndependent) {
+  TempDir dir;
+  const std::string base = "--preset case1 --points 4 --samples 2048 --dt 0.5 --spacing 0.5 ";
+  std::string err;
+  ASSERT_EQ(synth_stderr(base + "--out " + dir.file("d.csv"), dir, err), 0);
+  EXPECT_NE(err.find("coherence davenport (C_u 10, C_v 6.5)"), std::string::npos) << err;
+  EXPECT_NE(err.find("clipped eigenvalues u 0 v 0"), std::string::npos) << err;
+  ASSERT_EQ(synth(base + "--coherence none --out " + dir.file("n.csv")), 0);
+  ASSERT_EQ(synth(base + "--coherence iec --lateral periodic --out " + dir.file("i.csv")), 0);
+  ASSERT_EQ(synth(base + "--decay 16,16 --out " + dir.file("s.csv")), 0);
+  const Csv coherent = read_csv(dir.file("d.csv")), none = read_csv(dir.file("n.csv"));
+  const Csv iec = read_csv(dir.file("i.csv")), steep = read_csv(dir.file("s.csv"));
+  EXPECT_GT(correlation(coherent.column("u0"), coherent.column("u1")), 0.5);
+  EXPECT_GT(correlation(coherent.column("v0"), coherent.column("v1")), 0.3);
+  EXPECT_GT(correlation(iec.column("u0"), iec.column("u1")), 0.5);
+  EXPECT_LT(std::fabs(correlation(none.column("u0"), none.column("u1"))), 0.3);
+  // A steeper decay: less coherent at the same spacing.
+  EXPECT_LT(correlation(steep.column("u0"), steep.column("u1")),
+            correlation(coherent.column("u0"), coherent.column("u1")));
+}
+
+TEST(CliSynth, ASpacingTooCoarseForCoherenceIsWarnedAbout) {
+  TempDir dir;
+  std::string err;
+  ASSERT_EQ(synth_stderr("--preset case1 --points 3 --samples 256 --dt 0.1 --spacing 200 --out " +
+                             dir.file("c.csv"),
+                         dir, err),
+            0);
+  EXPECT_NE(err.find("too coarse"), std::string::npos) << err;
+  ASSERT_EQ(synth_stderr("--preset case1 --points 3 --samples 256 --dt 0.1 --spacing 0.5 --out " +
+                             dir.file("f.csv"),
+                         dir, err),
+            0);
+  EXPECT_EQ(err.find("too coarse"), std::string::npos) << err;
 }
 
 }  // namespace

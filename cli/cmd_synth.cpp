@@ -13,6 +13,7 @@
 
 #include "cli/commands.hpp"
 #include "common/csv_series.hpp"
+#include "wind/coherence.hpp"
 #include "wind/field.hpp"
 #include "wind/lowband.hpp"
 #include "wind/models.hpp"
@@ -129,6 +130,19 @@ int run_synth(const SynthOptions& opt) {
     return usage("--lowcut and --measured go together (Step 3)");
   if (opt.target_height_m && !(*opt.target_height_m > 0))
     return usage("--target-height must be > 0");
+  if (!(opt.spacing_m > 0) || !std::isfinite(opt.spacing_m)) return usage("--spacing must be > 0");
+  wind::CoherenceModel coherence;
+  auto kind = wind::parse_coherence_kind(opt.coherence);
+  if (!kind) return usage("--coherence: " + kind.error().message);
+  coherence.kind = *kind;
+  if (opt.decay) {
+    if (coherence.kind != wind::CoherenceKind::kDavenport)
+      return usage("--decay sets Davenport's C_u,C_v; it needs --coherence davenport");
+    if (auto ok = wind::parse_coherence_decay(*opt.decay, coherence); !ok)
+      return usage("--decay: " + ok.error().message);
+  }
+  auto lateral = wind::parse_lateral_domain(opt.lateral);
+  if (!lateral) return usage("--lateral: " + lateral.error().message);
 
   wind::FieldOptions fo;
   fo.points = static_cast<std::size_t>(opt.points);
@@ -136,6 +150,8 @@ int run_synth(const SynthOptions& opt) {
   fo.dt_s = opt.dt_s;
   fo.spacing_m = opt.spacing_m;
   fo.seed = opt.seed;
+  fo.coherence = coherence;
+  fo.lateral = *lateral;
   fo.target_sigma_u_ms = site.sigma_ms;
   // sigma_u is what a 1 Hz sensor measured: match it over the band such a sensor sees of this
   // record; at finer dt the model's extra high-frequency variance comes on top.
@@ -154,6 +170,16 @@ int run_synth(const SynthOptions& opt) {
 
   auto field = wind::synthesize_field(site.u_model, site.v_model, fo, low_band);
   if (!field) return usage(field.error().message);
+  const double lowest_hz = 1.0 / (static_cast<double>(fo.samples) * fo.dt_s);
+  if (coherence.kind != wind::CoherenceKind::kNone && fo.points > 1 &&
+      wind::neighbour_coherence(coherence, fo.spacing_m, lowest_hz, site.u_model.mean_speed_ms,
+                                site.u_model.height_m) < wind::kNegligibleCoherence) {
+    std::fprintf(stderr,
+                 "windlog synth: warning: --spacing %g m is too coarse for this grid: neighbouring "
+                 "points are less than %.2f coherent even at its lowest frequency, %.4g Hz, so "
+                 "they come out effectively independent\n",
+                 fo.spacing_m, wind::kNegligibleCoherence, lowest_hz);
+  }
   if (opt.target_height_m)
     wind::scale_field_to_height(*field, site.u_model.height_m, *opt.target_height_m, site.alpha);
 
@@ -185,6 +211,18 @@ int run_synth(const SynthOptions& opt) {
                field->dt_s * static_cast<double>(field->samples), opt.out.c_str(), mean,
                std::sqrt(sum_sq / static_cast<double>(field->u.size())), site.u_model.ustar_ms,
                site.sigma_ms);
+  if (field->torus_points == 0) {
+    std::fprintf(stderr, "windlog synth: coherence none: independent points\n");
+  } else {
+    std::fprintf(stderr,
+                 "windlog synth: coherence %s (C_u %g, C_v %g), %s lateral domain, spacing %g m, "
+                 "embedding torus %zu points, clipped eigenvalues u %zu v %zu of %zu rows each\n",
+                 std::string(wind::coherence_kind_name(coherence.kind)).c_str(),
+                 coherence.decay_u, coherence.decay_v,
+                 std::string(wind::lateral_domain_name(fo.lateral)).c_str(), fo.spacing_m,
+                 field->torus_points, field->embedding[0].clipped, field->embedding[1].clipped,
+                 field->embedding[0].rows);
+  }
   return kExitOk;
 }
 

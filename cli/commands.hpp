@@ -127,7 +127,10 @@ struct SynthOptions {
   std::optional<std::string> column;
   double measured_dt_s = 1.0;
   std::optional<double> target_height_m;  // power-law scaling (Eq. 1)
-  double spacing_m = 1.0;                 // lateral spacing (informational, in the summary)
+  double spacing_m = 1.0;                 // lateral spacing of the points
+  std::string coherence = "davenport";    // davenport | iec | none
+  std::optional<std::string> decay;       // "C_u,C_v" (Davenport)
+  std::string lateral = "line";           // line | periodic
   std::string out;                        // CSV path, or "-" for stdout
 };
 int run_synth(const SynthOptions& opt);

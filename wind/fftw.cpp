@@ -24,6 +24,15 @@ struct Planner<double> {
   static fftw_plan c2r(int n, fftw_complex* in, double* out, unsigned flags) {
     return fftw_plan_dft_c2r_1d(n, in, out, flags);
   }
+  static fftw_plan c2c_batch(int n, int howmany, fftw_complex* in, fftw_complex* out, int sign,
+                             unsigned flags) {
+    return fftw_plan_many_dft(1, &n, howmany, in, nullptr, 1, n, out, nullptr, 1, n, sign, flags);
+  }
+  static fftw_plan hc2r_columns(int n, int howmany, double* in, double* out, unsigned flags) {
+    const fftw_r2r_kind kind = FFTW_HC2R;
+    return fftw_plan_many_r2r(1, &n, howmany, in, nullptr, howmany, 1, out, nullptr, howmany, 1,
+                              &kind, flags);
+  }
   static void destroy(fftw_plan p) { fftw_destroy_plan(p); }
 };
 
@@ -34,6 +43,15 @@ struct Planner<float> {
   }
   static fftwf_plan c2r(int n, fftwf_complex* in, float* out, unsigned flags) {
     return fftwf_plan_dft_c2r_1d(n, in, out, flags);
+  }
+  static fftwf_plan c2c_batch(int n, int howmany, fftwf_complex* in, fftwf_complex* out, int sign,
+                              unsigned flags) {
+    return fftwf_plan_many_dft(1, &n, howmany, in, nullptr, 1, n, out, nullptr, 1, n, sign, flags);
+  }
+  static fftwf_plan hc2r_columns(int n, int howmany, float* in, float* out, unsigned flags) {
+    const fftwf_r2r_kind kind = FFTW_HC2R;
+    return fftwf_plan_many_r2r(1, &n, howmany, in, nullptr, howmany, 1, out, nullptr, howmany, 1,
+                               &kind, flags);
   }
   static void destroy(fftwf_plan p) { fftwf_destroy_plan(p); }
 };
@@ -50,6 +68,22 @@ template <class Real>
 FftwPlan<Real> FftwPlan<Real>::c2r(std::size_t n, Complex* in, Real* out, unsigned flags) {
   const std::lock_guard lock(planner_mutex());
   return FftwPlan(Planner<Real>::c2r(static_cast<int>(n), as_fftw(in), out, flags));
+}
+
+template <class Real>
+FftwPlan<Real> FftwPlan<Real>::c2c_batch(std::size_t n, std::size_t howmany, Complex* in,
+                                         Complex* out, int sign, unsigned flags) {
+  const std::lock_guard lock(planner_mutex());
+  return FftwPlan(Planner<Real>::c2c_batch(static_cast<int>(n), static_cast<int>(howmany),
+                                           as_fftw(in), as_fftw(out), sign, flags));
+}
+
+template <class Real>
+FftwPlan<Real> FftwPlan<Real>::hc2r_columns(std::size_t n, std::size_t howmany, Real* in,
+                                            Real* out, unsigned flags) {
+  const std::lock_guard lock(planner_mutex());
+  return FftwPlan(Planner<Real>::hc2r_columns(static_cast<int>(n), static_cast<int>(howmany), in,
+                                              out, flags));
 }
 
 template <class Real>

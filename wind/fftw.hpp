@@ -35,6 +35,7 @@ struct FftwApi<double> {
   static void execute(Plan p) { fftw_execute(p); }
   static void execute_r2c(Plan p, double* in, Complex* out) { fftw_execute_dft_r2c(p, in, out); }
   static void execute_c2r(Plan p, Complex* in, double* out) { fftw_execute_dft_c2r(p, in, out); }
+  static void execute_r2r(Plan p, double* in, double* out) { fftw_execute_r2r(p, in, out); }
   static int alignment_of(double* p) { return fftw_alignment_of(p); }
 };
 
@@ -47,6 +48,7 @@ struct FftwApi<float> {
   static void execute(Plan p) { fftwf_execute(p); }
   static void execute_r2c(Plan p, float* in, Complex* out) { fftwf_execute_dft_r2c(p, in, out); }
   static void execute_c2r(Plan p, Complex* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
+  static void execute_r2r(Plan p, float* in, float* out) { fftwf_execute_r2r(p, in, out); }
   static int alignment_of(float* p) { return fftwf_alignment_of(p); }
 };
 
@@ -98,7 +100,8 @@ class FftwBuffer {
 };
 
 // A plan for one 1-D real transform of n points: r2c (n reals to n/2 + 1 complex bins) or c2r
-// (the reverse, unnormalised, destroying its input as FFTW's c2r does). Made on the buffers
+// (the reverse, unnormalised, destroying its input as FFTW's c2r does); or for a batch of 1-D
+// transforms across a 2-D array (c2c_batch, hc2r_columns) for the coherent field. Made on the buffers
 // given; execute() runs it on those, execute_r2c/execute_c2r on others of the same size and
 // the same fftw_alignment_of() (FFTW's new-array execute rule). Move-only; an empty plan
 // (default-constructed, moved from, or a planning failure) converts to false and must not be
@@ -112,6 +115,15 @@ class FftwPlan {
 
   static FftwPlan r2c(std::size_t n, Real* in, Complex* out, unsigned flags);
   static FftwPlan c2r(std::size_t n, Complex* in, Real* out, unsigned flags);
+  // `howmany` contiguous complex transforms of n points (transform t at in + t n), sign
+  // FFTW_BACKWARD (e^{+2 pi i jk/n}) or FFTW_FORWARD, unnormalised; in == out is allowed.
+  static FftwPlan c2c_batch(std::size_t n, std::size_t howmany, Complex* in, Complex* out,
+                            int sign, unsigned flags);
+  // `howmany` halfcomplex-to-real transforms of n points down the columns of a row-major
+  // n x howmany array (element j of column t at in[j * howmany + t]), in place or not: FFTW's
+  // HC2R, x_p = sum_q X_q e^{2 pi i qp/n} from r_0 .. r_{n/2}, i_{(n+1)/2 - 1} .. i_1.
+  static FftwPlan hc2r_columns(std::size_t n, std::size_t howmany, Real* in, Real* out,
+                               unsigned flags);
 
   FftwPlan() = default;
   ~FftwPlan() { reset(); }
@@ -128,6 +140,7 @@ class FftwPlan {
   void execute() const { Api::execute(plan_); }
   void execute_r2c(Real* in, Complex* out) const { Api::execute_r2c(plan_, in, as_fftw(out)); }
   void execute_c2r(Complex* in, Real* out) const { Api::execute_c2r(plan_, as_fftw(in), out); }
+  void execute_r2r(Real* in, Real* out) const { Api::execute_r2r(plan_, in, out); }  // hc2r_columns
 
   // fftw_alignment_of(p): execute_r2c/execute_c2r need the planned buffers' value.
   static int alignment_of(Real* p) { return Api::alignment_of(p); }

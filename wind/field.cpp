@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "wind/fftw.hpp"
+#include "wind/field_coherent.hpp"
 #include "wind/float_normal_generator.hpp"
 #include "wind/profile.hpp"
 #include "wind/simd.hpp"
@@ -70,6 +71,8 @@ struct FieldGenerator::Impl {
   int series_alignment = 0;  // FftwPlan<float>::alignment_of(series)
   FftwPlan<float> plan;      // c2r, spectrum -> series
   AmplitudeCache cache_u, cache_v;
+  bool measure = false;
+  std::unique_ptr<detail::CoherentFieldPath> coherent;  // made on first coherent use
   std::vector<float> low_band;  // the last call's low band, rounded to float
   // The last sigma scaling of u (a sum over every bin): reused while its inputs are unchanged.
   struct {
@@ -132,6 +135,7 @@ Expected<FieldGenerator, SynthesisError> FieldGenerator::create(std::size_t poin
         SynthesisErrc::kInvalidLength,
         "FieldGenerator: cannot allocate " + std::to_string(samples) + "-sample buffers"});
   }
+  impl->measure = planning == FftPlanning::kMeasure;
   impl->series_alignment = FftwPlan<float>::alignment_of(impl->series.data());
   impl->plan =
       FftwPlan<float>::c2r(samples, impl->spectrum.data(), impl->series.data(),
@@ -168,6 +172,12 @@ Expected<void, SynthesisError> FieldGenerator::generate(const SpectrumModel& u_m
     return unexpected(
         SynthesisError{SynthesisErrc::kInvalidCutoff, "field: lowcut_hz must be >= 0"});
   }
+  WINDLOG_TRY(check_coherence(opt.coherence));
+  if (!(opt.spacing_m > 0) || !std::isfinite(opt.spacing_m)) {
+    return unexpected(SynthesisError{SynthesisErrc::kInvalidLength,
+                                     "field: spacing_m must be > 0, got " +
+                                         std::to_string(opt.spacing_m)});
+  }
   if (!low_band.empty() && low_band.size() != opt.samples) {
     return unexpected(SynthesisError{SynthesisErrc::kSizeMismatch,
                                      "field: low band has " + std::to_string(low_band.size()) +
@@ -189,8 +199,41 @@ Expected<void, SynthesisError> FieldGenerator::generate(const SpectrumModel& u_m
   out.u.resize(g.points * g.samples);
   out.v.resize(g.points * g.samples);
 
+  out.coherence = opt.coherence.kind;
+  out.lateral = opt.lateral;
+  out.torus_points = 0;
+  out.embedding[0] = out.embedding[1] = {};
+
   const auto mean = static_cast<float>(out.mean_speed_ms);
   const std::size_t n = g.samples;
+  if (opt.coherence.kind != CoherenceKind::kNone && g.points > 1) {
+    if (!g.coherent || g.coherent->domain() != opt.lateral) {
+      g.coherent = std::make_unique<detail::CoherentFieldPath>(g.points, g.samples, opt.lateral,
+                                                               g.measure);
+      if (!g.coherent->ok()) {
+        g.coherent.reset();
+        return unexpected(SynthesisError{
+            SynthesisErrc::kInvalidLength,
+            "field: cannot plan the coherent " + std::to_string(g.points) + " x " +
+                std::to_string(g.samples) + " synthesis"});
+      }
+    }
+    detail::CoherentFieldPath& c = *g.coherent;
+    c.prepare(0, g.cache_u.amp, opt.coherence, opt.spacing_m, opt.dt_s, u_model.mean_speed_ms,
+              u_model.height_m);
+    c.prepare(1, g.cache_v.amp, opt.coherence, opt.spacing_m, opt.dt_s, u_model.mean_speed_ms,
+              u_model.height_m);
+    c.synthesize(0, opt.seed, mean, out.u.data());
+    if (!g.low_band.empty())
+      for (std::size_t p = 0; p < g.points; ++p)
+        add_in_place(out.u.data() + p * n, g.low_band.data(), n);
+    c.synthesize(1, opt.seed, 0.0f, out.v.data());
+    out.torus_points = c.torus_points();
+    out.embedding[0] = c.stats(0);
+    out.embedding[1] = c.stats(1);
+    return {};
+  }
+
   for (std::size_t p = 0; p < g.points; ++p) {
     float* u_row = out.u.data() + p * n;
     g.synthesize_point(scale_u, opt.seed, p, 0, mean, u_row);

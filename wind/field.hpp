@@ -1,9 +1,13 @@
 #pragma once
-// A 2-D wind field as the paper builds it (Section 3.2): M lateral points, each an independent
-// N-sample series of longitudinal u (the fitted model, Eq. 10) and lateral v (Kaimal, Eq. 11),
-// with Step 3's low band shared by every point. Taylor sampling is in wind/taylor.hpp.
+// A 2-D wind field: M lateral points, each an N-sample series of longitudinal u (the fitted
+// model, Eq. 10) and lateral v (Kaimal, Eq. 11), with Step 3's low band shared by every point.
+// With FieldOptions::coherence the points are spatially coherent: the cross-spectrum of two
+// points d apart is S(n) coh(d, n) (wind/coherence.hpp), made by one 2-D spectral synthesis
+// with circulant embedding (wind/field_coherent.hpp). With CoherenceKind::kNone (the paper's
+// Section 3.2, which ignores spatial correlation) they are independent, as follows. Taylor
+// sampling is in wind/taylor.hpp.
 //
-// Point p's series depend only on (seed, p): FloatNormalGenerator::for_stream(seed, 2p) for u
+// Independent points: point p's series depend only on (seed, p): FloatNormalGenerator::for_stream(seed, 2p) for u
 // and 2p+1 for v (wind/rng.hpp), whose draws 2k-2 and 2k-1 are Re and Im of bin k = 1 .. N/2.
 // Single precision throughout (the output is float): float amplitudes, float normals scaled
 // straight into the fftwf input, the mean in the DC bin, and one fftwf c2r plan run point by
@@ -18,6 +22,7 @@
 #include <vector>
 
 #include "common/expected.hpp"
+#include "wind/coherence.hpp"
 #include "wind/models.hpp"
 #include "wind/synthesis.hpp"
 #include "wind/synthesis_error.hpp"
@@ -39,6 +44,13 @@ struct FieldOptions {
   // low_band passed to generate() is added instead. v keeps its full model: the sensor measures
   // only the longitudinal speed, so there is no measured v low band.
   double lowcut_hz = 0.0;
+  // Lateral coherence; kNone gives independent points (the output of earlier versions, bit for
+  // bit). windlog synth and the daemon default to davenport. The mean speed that scales n d / U
+  // is the u model's, the IEC scale uses its height.
+  CoherenceModel coherence{};
+  // kPeriodic: the M points are a periodic domain (point M - 1 neighbours point 0), so the field
+  // tiles across y with period points * spacing_m. Only matters with coherence.
+  LateralDomain lateral = LateralDomain::kLine;
 };
 
 // u includes the mean; v is the lateral fluctuation. Point-major: u[p * samples + k].
@@ -48,6 +60,10 @@ struct Field {
   double dt_s = 1.0;
   double spacing_m = 1.0;
   double mean_speed_ms = 0.0;  // the mean added to u (the u model's U, or after height scaling)
+  CoherenceKind coherence = CoherenceKind::kNone;
+  LateralDomain lateral = LateralDomain::kLine;
+  std::size_t torus_points = 0;  // the circulant embedding's P (0 without coherence)
+  EmbeddingStats embedding[2];   // u, v: eigenvalue rows and how many were clipped
   std::vector<float> u, v;
 
   float u_at(std::size_t point, std::size_t k) const { return u[point * samples + k]; }

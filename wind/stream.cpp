@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "wind/fftw.hpp"
+#include "wind/field_coherent.hpp"
 #include "wind/normal_generator.hpp"
+#include "wind/stream_filter.hpp"
 #include "wind/synthesis_detail.hpp"
 
 namespace windlog::wind {
@@ -24,23 +26,11 @@ constexpr double kFilterSpanPerCutoff = 8.0;  // filter span >= 8 periods of the
 using RealBuffer = FftwBuffer<double>;
 using ComplexBuffer = FftwBuffer<std::complex<double>>;
 using Plan = FftwPlan<double>;
+using detail::FilterBank;
+using detail::kCoherentStreamBase;
 
-// A zero-phase FIR filter for one model. Its impulse response is even, so only its right half
-// is kept (for variances and blends); gain[k] is its DFT on the transform grid (1/M folded in).
-struct Filter {
-  std::vector<double> gain;
-  std::vector<double> half_taps;  // h[0], h[1], ... h[N/4 - 1]; h[-j] = h[j]
-  double variance = 0.0;          // sum over all taps of h^2: the output variance for unit noise
-};
-
-double even_dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = a[0] * b[0];
-  for (std::size_t j = 1; j < a.size(); ++j) s += 2 * a[j] * b[j];
-  return s;
-}
-
-// One point of one component. Its noise is never stored: a window is regenerated from the
-// generator state at its first sample.
+// One series (a point, or a lateral wavenumber slot with coherence) of one component. Its noise
+// is never stored: a window is regenerated from the generator state at its first sample.
 struct Series {
   explicit Series(const NormalGenerator& g) : window_start(g), next_start(g) {}
   NormalGenerator window_start;  // at the first noise sample of the current window
@@ -49,11 +39,12 @@ struct Series {
 
 // One component (u or v) at every point.
 struct Component {
-  Filter active, incoming;
-  double covariance = 0.0;  // sum active.taps * incoming.taps, during a swap
+  FilterBank active, incoming;
+  double covariance = 0.0;  // of the active and incoming outputs, during a swap
   std::vector<Series> series;
-  // Point-major [p * hop + j], the current block. out_incoming exists only during a swap.
-  std::vector<float> out_active, out_incoming;
+  // Series-major [s * hop + j], the current block; after the lateral transform its first
+  // `points` rows are the points. out_incoming exists only during a swap.
+  FftwBuffer<float> out_active, out_incoming;
 };
 
 }  // namespace
@@ -66,6 +57,9 @@ struct StreamGenerator::Impl {
   Plan r2c, c2r;        // length m, on window / spectrum / product
   RealBuffer window;    // a noise window in, a filtered window out
   ComplexBuffer spectrum, product;
+  detail::LateralLayout layout;
+  std::unique_ptr<detail::FilterDesigner> designer;
+  FftwPlan<float> lateral;  // HC2R of length P down the columns of a series-major block
   Component comp[2];    // u, v
   std::size_t pos = 0;  // read position in the current block, 0 .. hop
   std::uint64_t emitted = 0;
@@ -84,59 +78,17 @@ struct StreamGenerator::Impl {
 
   // Output gain that keeps var = (1-a) s_o^2 + a s_n^2 for the correlated blend.
   static double blend_gain(const Component& c, double a) {
-    const double vo = c.active.variance, vn = c.incoming.variance;
+    const double vo = c.active.variance, vn = c.incoming.variance;  // per point
     const double raw = (1 - a) * (1 - a) * vo + a * a * vn + 2 * a * (1 - a) * c.covariance;
     const double want = (1 - a) * vo + a * vn;
     return raw > 0 ? std::sqrt(want / raw) : 0.0;
   }
 
-  // The filter's spectrum on the transform grid, from its taps.
-  void transform_taps(Filter& f) {
-    std::fill_n(window.data(), m, 0.0);
-    for (std::size_t j = 0; j < f.half_taps.size(); ++j) {
-      window[j] = f.half_taps[j];
-      if (j > 0) window[m - j] = f.half_taps[j];
-    }
-    r2c.execute_r2c(window.data(), spectrum.data());
-    f.gain.resize(m / 2 + 1);
-    for (std::size_t k = 0; k < f.gain.size(); ++k)
-      f.gain[k] = spectrum[k].real() / static_cast<double>(m);  // h is even: its DFT is real
+  void design(const SpectrumModel& model, int component, double u_mean_ms, FilterBank& f) {
+    designer->design(model, component, u_mean_ms, f);
   }
 
-  // Overwrites `window` (set_models regenerates it before filtering again).
-  void design(const SpectrumModel& model, Filter& f) {
-    const double df = 1.0 / (static_cast<double>(n) * cfg.dt_s);
-    const std::size_t bins = n / 2 + 1;
-    // The design grid has n points; its buffers and plan live only here (a model swap is rare).
-    ComplexBuffer gain(bins);
-    RealBuffer taps(n);
-    Plan plan = Plan::c2r(n, gain.data(), taps.data(), FFTW_ESTIMATE);
-    // Target gain sqrt(S / (2 dt)): unit white noise has one-sided PSD 2 dt.
-    gain[0] = 0.0;
-    for (std::size_t k = 1; k < bins; ++k) {
-      const double nk = df * static_cast<double>(k);
-      const double w = crossover_high_weight(nk, cfg.lowcut_hz, cfg.crossover);
-      gain[k] = std::sqrt(model.psd(nk) / (2.0 * cfg.dt_s)) * w;
-    }
-    plan.execute();
-    plan.reset();
-    // Keep the central N/2 taps (|j| < N/4) under a Tukey window (flat for |j| <= N/8, cosine
-    // taper to zero at N/4), so the circular convolution below is a true linear one on the
-    // hop outputs overlap-save keeps.
-    const std::size_t half = n / 4, flat = n / 8;
-    f.half_taps.assign(half, 0.0);
-    for (std::size_t j = 0; j < half; ++j) {
-      double w = 1.0;
-      if (j > flat) {
-        const double c = std::cos(0.5 * std::numbers::pi * static_cast<double>(j - flat) /
-                                  static_cast<double>(half - flat));
-        w = c * c;
-      }
-      f.half_taps[j] = w * taps[j] / static_cast<double>(n);
-    }
-    f.variance = even_dot(f.half_taps, f.half_taps);
-    transform_taps(f);
-  }
+  FftwBuffer<float> block_buffer() const { return FftwBuffer<float>(layout.series * hop); }
 
   // The current window's noise into `window`; records where the next window starts.
   void load_window(Series& s) {
@@ -146,36 +98,48 @@ struct StreamGenerator::Impl {
     g.fill(std::span<double>(window.data() + hop, m - hop));
   }
 
-  // Filters the spectrum of point p's window with `f` into out[p * hop ...].
-  void apply(const Filter& f, std::size_t p, std::vector<float>& out) {
-    for (std::size_t k = 0; k < f.gain.size(); ++k) product[k] = spectrum[k] * f.gain[k];
+  // Filters the spectrum of series s's window with its filter of `f` into out[s * hop ...].
+  void apply(const FilterBank& f, std::size_t s, FftwBuffer<float>& out) {
+    const std::size_t which = layout.filter_of[s];
+    if (f.filters == 1) {
+      for (std::size_t k = 0; k < f.bins; ++k) product[k] = spectrum[k] * f.gain_one[k];
+    } else {
+      const float* g = f.gain_many.data() + which * f.bins;
+      for (std::size_t k = 0; k < f.bins; ++k)
+        product[k] = spectrum[k] * static_cast<double>(g[k]);
+    }
     c2r.execute_c2r(product.data(), window.data());
     // Valid outputs of the circular convolution with taps |j| < N/4 start at N/4.
     const double* y = window.data() + n / 4;
-    float* dst = out.data() + p * hop;
+    float* dst = out.data() + s * hop;
     for (std::size_t j = 0; j < hop; ++j) dst[j] = static_cast<float>(y[j]);
   }
 
-  // Regenerates and filters point p's current window (with the incoming filter too if asked).
-  void filter_point(Component& c, std::size_t p, bool incoming_too) {
-    load_window(c.series[p]);
+  // Regenerates and filters series s's current window (with the incoming filter too if asked).
+  void filter_series(Component& c, std::size_t s, bool incoming_too) {
+    load_window(c.series[s]);
     r2c.execute_r2c(window.data(), spectrum.data());
-    apply(c.active, p, c.out_active);
-    if (incoming_too) apply(c.incoming, p, c.out_incoming);
+    apply(c.active, s, c.out_active);
+    if (incoming_too) apply(c.incoming, s, c.out_incoming);
+  }
+
+  // With coherence: the series' filtered block becomes the points' (HC2R across series).
+  void combine(FftwBuffer<float>& out) {
+    if (layout.torus != 0) lateral.execute_r2r(out.data(), out.data());
+  }
+
+  void filter_component(Component& c, bool incoming_too) {
+    for (std::size_t s = 0; s < layout.series; ++s) filter_series(c, s, incoming_too);
+    combine(c.out_active);
+    if (incoming_too) combine(c.out_incoming);
   }
 
   void next_block() {
     for (Component& c : comp) {
-      for (std::size_t p = 0; p < cfg.points; ++p) {
-        c.series[p].window_start = c.series[p].next_start;
-        filter_point(c, p, swapping);
-      }
+      for (Series& s : c.series) s.window_start = s.next_start;
+      filter_component(c, swapping);
     }
     pos = 0;
-  }
-
-  void refilter_current(Component& c, bool incoming_too) {
-    for (std::size_t p = 0; p < cfg.points; ++p) filter_point(c, p, incoming_too);
   }
 
   void finish_swap() {
@@ -183,8 +147,8 @@ struct StreamGenerator::Impl {
       std::swap(c.active, c.incoming);
       std::swap(c.out_active, c.out_incoming);
       // Releasing is not allocating: next() stays allocation-free.
-      c.incoming = Filter{};
-      std::vector<float>().swap(c.out_incoming);
+      c.incoming.clear();
+      c.out_incoming = FftwBuffer<float>();
     }
     swapping = false;
   }
@@ -230,6 +194,14 @@ Expected<StreamGenerator, SynthesisError> StreamGenerator::create(const Config& 
   }
   WINDLOG_TRY(detail::check_model(u_model, "StreamGenerator u"));
   WINDLOG_TRY(detail::check_model(v_model, "StreamGenerator v"));
+  if (auto ok = check_coherence(config.coherence); !ok) {
+    return unexpected(SynthesisError{ok.error().code, "StreamGenerator: " + ok.error().message});
+  }
+  if (!(config.spacing_m > 0) || !std::isfinite(config.spacing_m)) {
+    return unexpected(SynthesisError{SynthesisErrc::kInvalidLength,
+                                     "StreamGenerator: spacing_m must be > 0, got " +
+                                         std::to_string(config.spacing_m)});
+  }
 
   auto impl = std::make_unique<Impl>();
   Impl& s = *impl;
@@ -244,17 +216,35 @@ Expected<StreamGenerator, SynthesisError> StreamGenerator::create(const Config& 
   s.product = ComplexBuffer(bins);
   s.r2c = Plan::r2c(s.m, s.window.data(), s.spectrum.data(), FFTW_ESTIMATE);
   s.c2r = Plan::c2r(s.m, s.product.data(), s.window.data(), FFTW_ESTIMATE);
+  s.layout = detail::lateral_layout(config.points, config.coherence, config.lateral);
+  s.designer = std::make_unique<detail::FilterDesigner>(s.n, s.m, config.dt_s, config.lowcut_hz,
+                                                        config.crossover, s.layout,
+                                                        config.coherence, config.spacing_m);
+  // Independent points keep streams 2p + c; the lateral series of a coherent stream use their own.
+  const std::uint64_t base = s.layout.torus == 0 ? 0 : kCoherentStreamBase;
   for (std::size_t c = 0; c < 2; ++c) {
     Component& comp = s.comp[c];
-    comp.series.reserve(config.points);
-    for (std::size_t p = 0; p < config.points; ++p)
-      comp.series.emplace_back(NormalGenerator::for_stream(config.seed, 2 * p + c));
-    comp.out_active.assign(config.points * s.hop, 0.0f);
+    comp.series.reserve(s.layout.series);
+    for (std::size_t i = 0; i < s.layout.series; ++i)
+      comp.series.emplace_back(NormalGenerator::for_stream(config.seed, base + 2 * i + c));
+    comp.out_active = s.block_buffer();
   }
-  s.design(u_model, s.comp[0].active);
-  s.design(v_model, s.comp[1].active);
+  if (s.layout.torus != 0) {
+    s.lateral = FftwPlan<float>::hc2r_columns(s.layout.torus, s.hop, s.comp[0].out_active.data(),
+                                              s.comp[0].out_active.data(), FFTW_ESTIMATE);
+  }
+  if (s.window.data() == nullptr || s.comp[0].out_active.data() == nullptr ||
+      s.comp[1].out_active.data() == nullptr || !s.r2c || !s.c2r ||
+      (s.layout.torus != 0 && !s.lateral)) {
+    return unexpected(SynthesisError{SynthesisErrc::kInvalidLength,
+                                     "StreamGenerator: cannot allocate or plan " +
+                                         std::to_string(s.layout.series) + " series of " +
+                                         std::to_string(s.m) + " samples"});
+  }
+  s.design(u_model, 0, u_model.mean_speed_ms, s.comp[0].active);
+  s.design(v_model, 1, u_model.mean_speed_ms, s.comp[1].active);
   // The first window starts at each series' first noise sample.
-  for (Component& comp : s.comp) s.refilter_current(comp, false);
+  for (Component& comp : s.comp) s.filter_component(comp, false);
   return StreamGenerator(std::move(impl));
 }
 
@@ -324,31 +314,26 @@ Expected<void, SynthesisError> StreamGenerator::set_models(const SpectrumModel& 
     // exactly what the blended output is at this instant, so the output stays continuous.
     const double a = s.blend_at(s.emitted);
     for (Component& c : s.comp) {
-      const double g = Impl::blend_gain(c, a);
-      for (std::size_t i = 0; i < c.active.gain.size(); ++i)
-        c.active.gain[i] = g * ((1 - a) * c.active.gain[i] + a * c.incoming.gain[i]);
-      for (std::size_t i = 0; i < c.active.half_taps.size(); ++i)
-        c.active.half_taps[i] = g * ((1 - a) * c.active.half_taps[i] + a * c.incoming.half_taps[i]);
-      c.active.variance = even_dot(c.active.half_taps, c.active.half_taps);
+      detail::blend_bank(c.active, c.incoming, a, Impl::blend_gain(c, a), s.m);
     }
     s.swapping = false;
   }
-  s.design(u_model, s.comp[0].incoming);
-  s.design(v_model, s.comp[1].incoming);
+  s.design(u_model, 0, u_model.mean_speed_ms, s.comp[0].incoming);
+  s.design(v_model, 1, u_model.mean_speed_ms, s.comp[1].incoming);
   const double len = crossfade_s / s.cfg.dt_s;
   if (!(len >= 1.0)) {
     for (Component& c : s.comp) {
       std::swap(c.active, c.incoming);
-      c.incoming = Filter{};
-      std::vector<float>().swap(c.out_incoming);
-      s.refilter_current(c, false);
+      c.incoming.clear();
+      c.out_incoming = FftwBuffer<float>();
+      s.filter_component(c, false);
     }
     return {};
   }
   for (Component& c : s.comp) {
-    c.covariance = even_dot(c.active.half_taps, c.incoming.half_taps);
-    c.out_incoming.resize(s.cfg.points * s.hop);
-    s.refilter_current(c, true);
+    c.covariance = detail::bank_covariance(c.active, c.incoming, s.m);
+    if (c.out_incoming.data() == nullptr) c.out_incoming = s.block_buffer();
+    s.filter_component(c, true);
   }
   s.swapping = true;
   s.swap_start = s.emitted;

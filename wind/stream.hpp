@@ -14,6 +14,14 @@
 // a(t) = sin^2(pi t / (2 crossfade_s)), with a gain that keeps the variance at
 // (1 - a) sigma_old^2 + a sigma_new^2 exactly (the eddies continue, only their spectrum changes).
 //
+// Coherence: with Config::coherence the filter is two-dimensional (wind/stream_filter.hpp): P
+// lateral series of noise (the circulant embedding's torus, wind/coherence.hpp), each filtered
+// by the FIR of its lateral wavenumber, combined per time step by an inverse real DFT of length
+// P, of which the first `points` are kept. Everything above (one stationary process, no seams,
+// independence from next() sizes, the same-noise swap) holds unchanged, because the time
+// filtering is the same overlap-save and the lateral transform is exact and per sample. Cost:
+// P series instead of `points`, and one length-P transform per step.
+//
 // Memory is allocated in the constructor (and by set_models for filter design); next() does not
 // allocate. It is O(points * hop_samples) floats plus O(block_samples) scratch: the noise is
 // never stored, each transform regenerates its input window from the saved generator state
@@ -26,6 +34,7 @@
 #include <span>
 
 #include "common/expected.hpp"
+#include "wind/coherence.hpp"
 #include "wind/lowband.hpp"
 #include "wind/models.hpp"
 #include "wind/synthesis_error.hpp"
@@ -48,6 +57,12 @@ class StreamGenerator {
     double lowcut_hz = 0.0;  // model faded out below this (0: full model down to the filter's
                              // resolution); the daemon adds the measured low band itself
     Crossover crossover = Crossover::kButterworth2;
+    // Lateral coherence between the points, spacing_m apart (kNone: independent points, the
+    // output of earlier versions). The coherence's U is the u model's mean speed, so a model
+    // swap also moves the coherence. See "Coherence" above.
+    CoherenceModel coherence{};
+    LateralDomain lateral = LateralDomain::kLine;
+    double spacing_m = 1.0;
   };
 
   // The block length whose filter resolves `lowcut_hz` (span >= 8 / lowcut_hz seconds), at
@@ -55,7 +70,8 @@ class StreamGenerator {
   static std::size_t recommended_block_samples(double dt_s, double lowcut_hz);
 
   // Fails on points == 0, dt_s <= 0, block_samples not a power of two >= 64, hop_samples above
-  // block_samples/2, or an invalid model (non-positive mean speed or height).
+  // block_samples/2, spacing_m <= 0, a negative or non-finite coherence decay, or an invalid
+  // model (non-positive mean speed or height).
   static Expected<StreamGenerator, SynthesisError> create(const Config& config,
                                                           const SpectrumModel& u_model,
                                                           const SpectrumModel& v_model);

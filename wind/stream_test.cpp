@@ -8,6 +8,7 @@
 #include <new>
 #include <numbers>
 #include <numeric>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -53,8 +54,14 @@ SpectrumModel case1_v() {
   return m;
 }
 
+// The coherence the parameterised tests run with: every guarantee of the independent stream
+// (PSD, seams, request sizes, hop, variance, swaps, no allocation) must hold with it too.
+CoherenceKind g_coherence = CoherenceKind::kNone;
+
 StreamGenerator::Config config(std::size_t points, std::uint64_t seed = 1) {
   StreamGenerator::Config c;
+  c.coherence.kind = g_coherence;
+  c.spacing_m = 0.5;
   c.points = points;
   c.dt_s = kDt;
   c.block_samples = StreamGenerator::recommended_block_samples(kDt, kLowcutHz);
@@ -81,6 +88,19 @@ std::vector<std::vector<double>> run(StreamGenerator& g, std::size_t samples, bo
   return series;
 }
 
+class StreamTest : public ::testing::TestWithParam<CoherenceKind> {
+ protected:
+  void SetUp() override { g_coherence = GetParam(); }
+  void TearDown() override { g_coherence = CoherenceKind::kNone; }
+};
+
+INSTANTIATE_TEST_SUITE_P(Coherence, StreamTest,
+                         ::testing::Values(CoherenceKind::kNone, CoherenceKind::kDavenport,
+                                           CoherenceKind::kIec),
+                         [](const auto& param_info) {
+                           return std::string(coherence_kind_name(param_info.param));
+                         });
+
 TEST(Stream, RecommendedBlockResolvesTheCutoff) {
   EXPECT_EQ(StreamGenerator::recommended_block_samples(kDt, 0.0), 8192u);
   // Filter span (half the block) >= 8 cut-off periods.
@@ -89,7 +109,7 @@ TEST(Stream, RecommendedBlockResolvesTheCutoff) {
   EXPECT_EQ(n & (n - 1), 0u);
 }
 
-TEST(Stream, LongStreamKeepsTheModelPsdInEveryOctave) {
+TEST_P(StreamTest, LongStreamKeepsTheModelPsdInEveryOctave) {
   auto g = StreamGenerator::create(config(4), case1_u(), case1_v());
   ASSERT_TRUE(g);
   constexpr std::size_t kSegment = 4096;
@@ -137,7 +157,7 @@ double join_increment_ratio(const std::vector<std::vector<double>>& series, std:
   return (join / static_cast<double>(n_join)) / (inside / static_cast<double>(n_inside));
 }
 
-TEST(Stream, IncrementsAtBlockJoinsAreIndistinguishableFromInsideBlocks) {
+TEST_P(StreamTest, IncrementsAtBlockJoinsAreIndistinguishableFromInsideBlocks) {
   const StreamGenerator::Config cfg = config(16, 5);
   auto g = StreamGenerator::create(cfg, case1_u(), case1_v());
   ASSERT_TRUE(g);
@@ -170,7 +190,7 @@ TEST(Stream, IncrementsAtBlockJoinsAreIndistinguishableFromInsideBlocks) {
   EXPECT_GT(join_increment_ratio(naive, block), 1.0 + 3 * tolerance);
 }
 
-TEST(Stream, OutputDoesNotDependOnRequestSizesAndFollowsTheSeed) {
+TEST_P(StreamTest, OutputDoesNotDependOnRequestSizesAndFollowsTheSeed) {
   auto a = StreamGenerator::create(config(3, 9), case1_u(), case1_v());
   auto b = StreamGenerator::create(config(3, 9), case1_u(), case1_v());
   auto c = StreamGenerator::create(config(3, 10), case1_u(), case1_v());
@@ -194,7 +214,7 @@ TEST(Stream, OutputDoesNotDependOnRequestSizesAndFollowsTheSeed) {
   EXPECT_NE(ua, uc);
 }
 
-TEST(Stream, TheHopChangesNothingButTheTransformSizes) {
+TEST_P(StreamTest, TheHopChangesNothingButTheTransformSizes) {
   // The output is one linear convolution of the same noise with the same taps, whatever the
   // hop: only float rounding may differ. Across several blocks and a model swap.
   constexpr std::size_t kTotal = 9000, kPoints = 3, kSwapAt = 3000;
@@ -228,7 +248,7 @@ TEST(Stream, TheHopChangesNothingButTheTransformSizes) {
   }
 }
 
-TEST(Stream, SampleVarianceConvergesToTheFilterVariance) {
+TEST_P(StreamTest, SampleVarianceConvergesToTheFilterVariance) {
   auto g = StreamGenerator::create(config(8, 3), case1_u(), case1_v());
   ASSERT_TRUE(g);
   const auto series = run(*g, 40000, false);
@@ -250,7 +270,7 @@ TEST(Stream, SampleVarianceConvergesToTheFilterVariance) {
   EXPECT_NEAR(g->u_variance() / band, 1.0, 0.05);
 }
 
-TEST(Stream, SwappingToTheSameModelChangesNothing) {
+TEST_P(StreamTest, SwappingToTheSameModelChangesNothing) {
   auto a = StreamGenerator::create(config(2, 4), case1_u(), case1_v());
   auto b = StreamGenerator::create(config(2, 4), case1_u(), case1_v());
   ASSERT_TRUE(a && b);
@@ -305,7 +325,7 @@ TEST(Stream, ModelSwapKeepsTheEnsembleVarianceOnTheBlend) {
   }
 }
 
-TEST(Stream, NextDoesNotAllocateInSteadyState) {
+TEST_P(StreamTest, NextDoesNotAllocateInSteadyState) {
   auto g = StreamGenerator::create(config(8), case1_u(), case1_v());
   ASSERT_TRUE(g);
   std::vector<float> u(8 * 500), v(u.size());
