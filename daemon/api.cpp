@@ -176,6 +176,11 @@ std::string hello_json(const StationSnapshot& s) {
   h.field.lowcut_hz = c.field.lowcut_hz;
   h.field.lowband_delay_s = s.lowband_delay_s;
   h.field.history_s = c.field.history_s;
+  h.field.coherence = std::string(wind::coherence_kind_name(c.field.coherence.kind));
+  h.field.decay_u = c.field.coherence.decay_u;
+  h.field.decay_v = c.field.coherence.decay_v;
+  h.field.iec_scale_m = wind::iec_coherence_scale_m(c.site.height_m);
+  h.field.lateral = std::string(wind::lateral_domain_name(c.field.lateral));
   h.device_status = device_status_name(s.device_status);
   h.device_port = s.device_port;
   h.limits = c.server.limits;

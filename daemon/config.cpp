@@ -124,6 +124,11 @@ Expected<void, ConfigError> resolve(const Source& src, bool terrain_read, Config
     return unexpected(invalid("server.max_rate_hz must not exceed field.rate_hz"));
   }
 
+  if (c.field.decay_given && c.field.coherence.kind != wind::CoherenceKind::kDavenport) {
+    return unexpected(invalid(
+        "field.coherence_decay sets Davenport's C_u,C_v; it needs field.coherence = davenport"));
+  }
+
   c.field.sensor_height_m = site.height_m;
   c.field.alpha = site.alpha;
   c.field.direction_deg = site.direction_deg;

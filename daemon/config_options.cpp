@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "drivers/lutron/reducer.hpp"
+#include "wind/coherence.hpp"
 #include "wind/paper_cases.hpp"
 #include "wind/profile.hpp"
 
@@ -82,6 +83,30 @@ Expected<void, ConfigError> parse_log_level(const std::string& key, const std::s
   return {};
 }
 
+Expected<void, ConfigError> parse_coherence(const std::string& key, const std::string& text,
+                                            Config& c) {
+  auto kind = wind::parse_coherence_kind(text);
+  if (!kind) return unexpected(invalid(key + ": " + kind.error().message));
+  c.field.coherence.kind = *kind;
+  return {};
+}
+
+Expected<void, ConfigError> parse_coherence_decay(const std::string& key, const std::string& text,
+                                                  Config& c) {
+  if (auto ok = wind::parse_coherence_decay(text, c.field.coherence); !ok)
+    return unexpected(invalid(key + ": " + ok.error().message));
+  c.field.decay_given = true;
+  return {};
+}
+
+Expected<void, ConfigError> parse_lateral(const std::string& key, const std::string& text,
+                                          Config& c) {
+  auto domain = wind::parse_lateral_domain(text);
+  if (!domain) return unexpected(invalid(key + ": " + domain.error().message));
+  c.field.lateral = *domain;
+  return {};
+}
+
 const OptionSpec kOptions[] = {
     {"device.port", "serial device path, or auto", parse_port},
     {"device.sample_clock", "host | frames", parse_clock},
@@ -110,7 +135,10 @@ const OptionSpec kOptions[] = {
     {"model.default_speed_ms", "mean speed before the first sample (default: the preset's U)",
      WINDLOG_MEMBER(model.default_speed_ms), 0.1, 100},
     {"field.rate_hz", "field generator rate in Hz", WINDLOG_MEMBER(field.rate_hz), 1, 240},
-    {"field.points", "independent lateral points", WINDLOG_MEMBER(field.points), 1, 1024},
+    {"field.points", "lateral points", WINDLOG_MEMBER(field.points), 1, 1024},
+    {"field.coherence", "lateral coherence: davenport | iec | none", parse_coherence},
+    {"field.coherence_decay", "Davenport decay C_u,C_v (default 10,6.5)", parse_coherence_decay},
+    {"field.lateral", "line | periodic (the field tiles across y)", parse_lateral},
     {"field.lowcut_hz", "low-band cut-off in Hz", WINDLOG_MEMBER(field.lowcut_hz), 0.001, 0.45},
     {"field.spacing_m", "lateral distance between points in m", WINDLOG_MEMBER(field.spacing_m),
      0.01, 100},

@@ -50,6 +50,10 @@ TEST_F(ConfigTest, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(c.site.terrain, "suburban");
   EXPECT_EQ(c.listen.web_root, kWebRoot);
   EXPECT_EQ(c.server.send_buffer_frames, 2);  // docs/operations.md, limits
+  EXPECT_EQ(c.field.coherence.kind, wind::CoherenceKind::kDavenport);
+  EXPECT_EQ(c.field.coherence.decay_u, 10.0);
+  EXPECT_EQ(c.field.coherence.decay_v, 6.5);
+  EXPECT_EQ(c.field.lateral, wind::LateralDomain::kLine);
   EXPECT_EQ(inv->action, Action::kRun);
 }
 
@@ -165,6 +169,12 @@ TEST_F(ConfigTest, EveryBadValueIsNamed) {
       {"", {"--server.send_buffer_frames", "-1"}, "server.send_buffer_frames"},
       {"", {"--server.send_buffer_frames", "2000"}, "server.send_buffer_frames"},
       {"[nosuch]\nkey = 1\n", {}, "nosuch.key"},
+      {"", {"--field.coherence", "vonkarman"}, "field.coherence"},
+      {"", {"--field.coherence_decay", "-1,6.5"}, "field.coherence_decay"},
+      {"", {"--field.coherence_decay", "nan,6.5"}, "field.coherence_decay"},
+      {"", {"--field.coherence_decay", "10"}, "field.coherence_decay"},
+      {"[field]\ncoherence = iec\ncoherence_decay = 10,6\n", {}, "field.coherence_decay"},
+      {"", {"--field.lateral", "torus"}, "field.lateral"},
   };
   for (const auto& c : cases) {
     write(c.file);
@@ -173,6 +183,19 @@ TEST_F(ConfigTest, EveryBadValueIsNamed) {
     EXPECT_NE(inv.error().message.find(c.names), std::string::npos)
         << c.names << ": " << inv.error().message;
   }
+}
+
+TEST_F(ConfigTest, CoherenceOptionsBind) {
+  write("[field]\ncoherence = davenport\ncoherence_decay = 12,8\nlateral = periodic\n");
+  auto inv = parse({});
+  ASSERT_TRUE(inv) << inv.error().message;
+  EXPECT_EQ(inv->config.field.coherence.decay_u, 12.0);
+  EXPECT_EQ(inv->config.field.coherence.decay_v, 8.0);
+  EXPECT_EQ(inv->config.field.lateral, wind::LateralDomain::kPeriodic);
+  write("");
+  inv = parse({"--field.coherence", "none"});
+  ASSERT_TRUE(inv) << inv.error().message;
+  EXPECT_EQ(inv->config.field.coherence.kind, wind::CoherenceKind::kNone);
 }
 
 TEST_F(ConfigTest, RemoteListenNeedsAllowRemote) {

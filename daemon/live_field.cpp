@@ -37,6 +37,23 @@ Expected<std::unique_ptr<LiveField>, std::string> LiveField::create(const LiveFi
           : static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
   gc.lowcut_hz = opt.lowcut_hz;
   gc.crossover = wind::Crossover::kButterworth2;
+  gc.coherence = opt.coherence;
+  gc.lateral = opt.lateral;
+  gc.spacing_m = opt.spacing_m;
+  if (opt.coherence.kind != wind::CoherenceKind::kNone && opt.points > 1) {
+    // The high band starts at the cut-off: if neighbours are incoherent there, they are at
+    // every frequency the stream carries.
+    const double c = wind::neighbour_coherence(opt.coherence, opt.spacing_m, opt.lowcut_hz,
+                                               u.mean_speed_ms, u.height_m);
+    if (c < wind::kNegligibleCoherence) {
+      log::warning("field",
+                   "field.spacing_m = {} m is too coarse for {} coherence: neighbouring points "
+                   "are only {:.3f} coherent at the {} Hz cut-off at {} m/s, so the field's "
+                   "points come out effectively independent",
+                   opt.spacing_m, wind::coherence_kind_name(opt.coherence.kind), c,
+                   opt.lowcut_hz, u.mean_speed_ms);
+    }
+  }
   const auto ahead_steps = static_cast<std::size_t>(std::ceil(opt.ahead_s * opt.rate_hz));
   auto high = HighBand::start(gc, u, v, ahead_steps);
   WINDLOG_TRY(high);
@@ -44,7 +61,8 @@ Expected<std::unique_ptr<LiveField>, std::string> LiveField::create(const LiveFi
   auto lp = wind::CausalLowPass::create(opt.lowcut_hz, 1.0);
   if (!lp) return unexpected("low band: " + lp.error().message);
   const auto capacity = static_cast<std::size_t>(std::ceil(opt.history_s * opt.rate_hz)) + 2;
-  auto history = wind::TaylorHistory::create(opt.points, capacity, dt_s, opt.spacing_m);
+  auto history =
+      wind::TaylorHistory::create(opt.points, capacity, dt_s, opt.spacing_m, opt.lateral);
   if (!history) return unexpected("taylor history: " + history.error().message);
   return std::unique_ptr<LiveField>(
       new LiveField(opt, std::move(*high), std::move(*lp), std::move(*history)));
@@ -130,7 +148,31 @@ void LiveField::advance_to(double t_s) {
   any_generated_ = true;
 }
 
+void LiveField::check_grid(const server::GroupKey& key) {
+  const std::pair<int, double> lateral{key.grid.ny, key.grid.dy_m};
+  if (std::find(checked_grids_.begin(), checked_grids_.end(), lateral) != checked_grids_.end())
+    return;
+  checked_grids_.push_back(lateral);
+  const double width_m = static_cast<double>(key.grid.ny - 1) * key.grid.dy_m;
+  const double line_m = static_cast<double>(opt_.points - 1) * opt_.spacing_m;
+  if (key.grid.ny > 1 && key.grid.dy_m < opt_.spacing_m) {
+    log::warning("field",
+                 "a subscription's dy_m = {} m is finer than field.spacing_m = {} m: grid rows "
+                 "between two points are interpolated, so they are smoother and more coherent "
+                 "than the wind; lower field.spacing_m to resolve the grid",
+                 key.grid.dy_m, opt_.spacing_m);
+  }
+  if (opt_.lateral == wind::LateralDomain::kLine && width_m > line_m) {
+    log::warning("field",
+                 "a subscription's grid is {} m wide but the field's line is {} m "
+                 "(field.points x field.spacing_m): rows beyond it repeat the last point; raise "
+                 "field.points or set field.lateral = periodic",
+                 width_m, line_m);
+  }
+}
+
 server::SharedFrame LiveField::render(const server::GroupKey& key, std::uint64_t seq, double t_s) {
+  check_grid(key);
   advance_to(t_s);
   const double factor = wind::scale_to_height(1.0, opt_.sensor_height_m, key.height_m, opt_.alpha);
   const double mean_ms = low_band_at(t_s) * factor;

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/expected.hpp"
@@ -48,6 +49,8 @@ class LiveField : public server::FrameSource {
   LiveField(const LiveFieldOptions& opt, std::unique_ptr<HighBand> high, wind::CausalLowPass lp,
             wind::TaylorHistory history);
   double low_band_at(double t_s) const;
+  // Logs, once per lateral grid shape, a grid finer than the points or wider than their line.
+  void check_grid(const server::GroupKey& key);
   void advance_to(double t_s);
 
   LiveFieldOptions opt_;
@@ -65,6 +68,7 @@ class LiveField : public server::FrameSource {
   bool offline_ = false;
   bool model_default_ = true;
   std::vector<float> step_u_, step_v_, grid_u_, grid_v_;
+  std::vector<std::pair<int, double>> checked_grids_;  // (ny, dy_m) already checked
 };
 
 }  // namespace windlog::daemon

@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "wind/coherence.hpp"
+
 namespace windlog::daemon {
 
 struct LiveFieldOptions {
@@ -20,6 +22,12 @@ struct LiveFieldOptions {
   double direction_deg = 0;
   double initial_speed_ms = 3;  // low band before the first sample
   double ahead_s = 1.0;         // how far the generator runs ahead
+  // Lateral coherence of the points (docs/synthesis.md): Davenport by default.
+  wind::CoherenceModel coherence{wind::CoherenceKind::kDavenport};
+  bool decay_given = false;  // field.coherence_decay was set (it needs davenport)
+  // kPeriodic: the points are a periodic domain and the field tiles across y (grids wider
+  // than points x spacing_m wrap instead of clamping at the line's ends).
+  wind::LateralDomain lateral = wind::LateralDomain::kLine;
 };
 
 }  // namespace windlog::daemon

@@ -29,6 +29,17 @@ json model_object(const ModelInfo& m) {
               {"window_samples", m.window_samples}};
 }
 
+json coherence_object(const FieldInfo& f) {
+  json c{{"model", f.coherence}, {"lateral", f.lateral}};
+  if (f.coherence == "davenport") {
+    c["decay_u"] = f.decay_u;
+    c["decay_v"] = f.decay_v;
+  } else if (f.coherence == "iec") {
+    c["scale_m"] = f.iec_scale_m;
+  }
+  return c;
+}
+
 json event(std::string_view name) {
   return json{{"type", "event"}, {"event", name}};
 }
@@ -55,7 +66,8 @@ std::string hello_json(const HelloInfo& h) {
              {"spacing_m", h.field.spacing_m},
              {"lowcut_hz", h.field.lowcut_hz},
              {"lowband_delay_s", h.field.lowband_delay_s},
-             {"history_s", h.field.history_s}}},
+             {"history_s", h.field.history_s},
+             {"coherence", coherence_object(h.field)}}},
            {"device", {{"status", h.device_status}, {"port", h.device_port}}},
            {"limits",
             {{"max_clients", l.max_clients},

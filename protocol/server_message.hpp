@@ -33,6 +33,11 @@ struct FieldInfo {
   double lowcut_hz = 0.05;
   double lowband_delay_s = 0;
   double history_s = 60;
+  // Lateral coherence of the points (docs/protocol.md section 8): "davenport", "iec" or "none";
+  // decay_u/decay_v only for davenport, iec_scale_m (L_c) only for iec.
+  std::string coherence = "none";
+  double decay_u = 0, decay_v = 0, iec_scale_m = 0;
+  std::string lateral = "line";  // or "periodic"
 };
 
 struct HelloInfo {

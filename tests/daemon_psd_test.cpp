@@ -1,8 +1,10 @@
 // The streamed high band has the model's spectrum: windlogd without a meter keeps the
 // configured default model and a constant low band, so the u streamed at one grid point is the
 // model's turbulence above the low-band cut-off. Its periodogram, averaged over the 64
-// independent lateral points and over octaves, must match the model's S(n) times the crossover
-// weight within 15 % per octave.
+// lateral points and over octaves, must match the model's S(n) times the crossover weight
+// within 15 % per octave. The points are made independent (field.coherence = none) so that
+// the 64 average well in 17 s; with coherence the per-point spectrum is the same (tested in
+// wind/field_coherence_test.cpp and, streamed, in daemon_coherence_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,7 +32,7 @@ constexpr double kMaxGapFraction = 0.01;   // ticks the hub may skip on a loaded
 TEST(DaemonPsd, StreamedTurbulenceMatchesTheModelPerOctave) {
   TempDir tmp;
   Station st;
-  ASSERT_TRUE(st.start(tmp.path(), {}, {"--field.seed", "7"}, /*with_sim=*/false))
+  ASSERT_TRUE(st.start(tmp.path(), {}, {"--field.seed", "7", "--field.coherence", "none"}, /*with_sim=*/false))
       << st.daemon_log();
   WsClient c;
   ASSERT_TRUE(c.connect(st.port));

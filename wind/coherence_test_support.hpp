@@ -2,8 +2,8 @@
 // Test-only: the sample co-coherence of a line of series in a frequency band, and its spread
 // over seeds, for the coherence tests of the field and the stream.
 //
-// Estimator: every point's series is cut into segments (Hann-windowed unless the segment is the
-// whole, periodic series), transformed, and for the pairs (p, p + s) (wrapping on a periodic
+// Estimator: every point's series is cut into segments (Hann-windowed, unless the series is
+// periodic like an IFFT block and the segment is all of it), transformed, and for the pairs (p, p + s) (wrapping on a periodic
 // domain) summed over segments, pairs and the band's bins:
 //   coh_hat = sum Re(X_p conj X_{p+s}) / sqrt(sum |X_p|^2 sum |X_{p+s}|^2).
 // Its expectation is the band's PSD-weighted model coherence, sum S_k coh_k / sum S_k, up to a
@@ -35,13 +35,13 @@ inline std::vector<Band> octaves(double first_hz, double last_hz) {
 // Spectra of every point's segments: spectra[p][segment][k].
 class LineSpectra {
  public:
-  LineSpectra(const std::vector<std::vector<double>>& series, double dt_s, std::size_t segment)
+  LineSpectra(const std::vector<std::vector<double>>& series, double dt_s, std::size_t segment,
+              bool hann)
       : dt_s_(dt_s), segment_(segment) {
     const std::size_t bins = segment / 2 + 1;
     FftwBuffer<double> in(segment);
     FftwBuffer<std::complex<double>> out(bins);
     auto plan = FftwPlan<double>::r2c(segment, in.data(), out.data(), FFTW_ESTIMATE);
-    const bool whole = series.empty() || segment == series[0].size();
     spectra_.resize(series.size());
     for (std::size_t p = 0; p < series.size(); ++p) {
       for (std::size_t at = 0; at + segment <= series[p].size(); at += segment) {
@@ -50,7 +50,7 @@ class LineSpectra {
         mean /= static_cast<double>(segment);
         for (std::size_t j = 0; j < segment; ++j) {
           const double w =
-              whole ? 1.0
+              !hann ? 1.0
                     : 0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(j) /
                                            static_cast<double>(segment));
           in[j] = w * (series[p][at + j] - mean);

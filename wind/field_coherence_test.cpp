@@ -80,14 +80,14 @@ TEST_P(FieldCoherence, SampleCoherenceMatchesTheModelAtOneToEightSpacings) {
     EXPECT_EQ(f.embedding[0].clipped + f.embedding[1].clipped, 0u);
     EXPECT_EQ(f.torus_points, embedding_size(kPoints, LateralDomain::kLine));
     for (int c = 0; c < 2; ++c) {
-      const testing::LineSpectra spectra(rows(c == 0 ? f.u : f.v), kDt, kSamples);
+      const testing::LineSpectra spectra(rows(c == 0 ? f.u : f.v), kDt, kSamples, false);
       for (std::size_t s = 0; s < 4; ++s)
         for (std::size_t b = 0; b < bands.size(); ++b)
           spread[(c * 4 + s) * bands.size() + b].values.push_back(
               spectra.coherence(separations[s], bands[b], false));
     }
   }
-  const testing::LineSpectra grid(rows(f.u), kDt, kSamples);  // only its bin frequencies
+  const testing::LineSpectra grid(rows(f.u), kDt, kSamples, false);  // only its bin frequencies
   for (int c = 0; c < 2; ++c) {
     for (std::size_t s = 0; s < 4; ++s) {
       const double d = static_cast<double>(separations[s]) * kSpacingM;
@@ -129,7 +129,7 @@ TEST_P(FieldCoherence, PerPointPsdAndVarianceAreThoseOfTheIndependentField) {
       ASSERT_TRUE(gen->generate(u_model, v_model, o, {}, f));
       for (int c = 0; c < 2; ++c) {
         const SpectrumModel& m = c == 0 ? u_scaled : v_model;
-        const testing::LineSpectra spectra(rows(c == 0 ? f.u : f.v), kDt, kSamples);
+        const testing::LineSpectra spectra(rows(c == 0 ? f.u : f.v), kDt, kSamples, false);
         for (std::size_t b = 0; b < bands.size(); ++b) {
           // Zero separation: the mean |X_k|^2 over points against the model's, as a ratio.
           double measured = 0, expected = 0;
@@ -171,11 +171,11 @@ TEST(FieldCoherencePeriodic, TheSeamIsOneSpacingAndTheFieldTiles) {
       ASSERT_TRUE(gen->generate(u_model, v_model, o, {}, f));
       auto r = rows(f.u);
       std::vector<std::vector<double>> ends = {r[kPoints - 1], r[0]};
-      const testing::LineSpectra pair(ends, kDt, kSamples);
+      const testing::LineSpectra pair(ends, kDt, kSamples, false);
       if (lateral == LateralDomain::kPeriodic) {
         EXPECT_EQ(f.torus_points, kPoints);
         seam.values.push_back(pair.coherence(1, band, false));
-        neighbours.values.push_back(testing::LineSpectra(r, kDt, kSamples).coherence(1, band, false));
+        neighbours.values.push_back(testing::LineSpectra(r, kDt, kSamples, false).coherence(1, band, false));
       } else {
         line_ends.values.push_back(pair.coherence(1, band, false));
       }

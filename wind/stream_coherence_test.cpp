@@ -60,7 +60,7 @@ struct CoherenceCheck {
       std::vector<testing::SeedSpread>(4 * bands.size());
 
   void add(const std::vector<std::vector<double>>& series) {
-    const testing::LineSpectra spectra(series, kDt, kSegment);
+    const testing::LineSpectra spectra(series, kDt, kSegment, true);
     for (std::size_t s = 0; s < 4; ++s)
       for (std::size_t b = 0; b < bands.size(); ++b)
         spread[s * bands.size() + b].values.push_back(
@@ -69,7 +69,7 @@ struct CoherenceCheck {
 
   void expect_model(int component, double decay, double mean_ms,
                     const std::function<double(double)>& psd, const char* what) const {
-    const testing::LineSpectra grid({std::vector<double>(kSegment)}, kDt, kSegment);
+    const testing::LineSpectra grid({std::vector<double>(kSegment)}, kDt, kSegment, true);
     const CoherenceModel model{CoherenceKind::kDavenport, decay, decay};
     for (std::size_t s = 0; s < 4; ++s) {
       const double d = static_cast<double>(kSeparations[s]) * kSpacingM;

@@ -8,12 +8,23 @@ namespace windlog::wind {
 namespace {
 
 // Lateral interpolation stencil for y: points p0 and p0 + 1 (clamped) with weight frac on p1.
+// On a periodic domain y wraps with period points * spacing, and point M - 1 neighbours 0.
 struct Stencil {
   std::size_t i0 = 0, i1 = 0;
   float frac = 0.0f;
 };
 
-Stencil lateral(double y_m, double spacing_m, std::size_t points) {
+Stencil lateral(double y_m, double spacing_m, std::size_t points, bool periodic = false) {
+  if (periodic) {
+    const auto m = static_cast<double>(points);
+    double pos = std::fmod(y_m / spacing_m, m);
+    if (pos < 0) pos += m;
+    Stencil s;
+    s.i0 = std::min(static_cast<std::size_t>(pos), points - 1);
+    s.i1 = (s.i0 + 1) % points;
+    s.frac = static_cast<float>(pos - static_cast<double>(s.i0));
+    return s;
+  }
   const double pos = std::clamp(y_m / spacing_m, 0.0, static_cast<double>(points - 1));
   Stencil s;
   s.i0 = std::min(static_cast<std::size_t>(pos), points - 1);
@@ -61,7 +72,8 @@ Expected<void, SynthesisError> sample_field(const Field& field, const TaylorGrid
     const std::size_t k1 = (k0 + 1) % field.samples;  // the block is periodic
     const auto ft = static_cast<float>(pos - static_cast<double>(k0));
     for (std::size_t j = 0; j < grid.ny; ++j) {
-      const Stencil s = lateral(static_cast<double>(j) * grid.dy_m, field.spacing_m, field.points);
+      const Stencil s = lateral(static_cast<double>(j) * grid.dy_m, field.spacing_m, field.points,
+                                field.lateral == LateralDomain::kPeriodic);
       auto at = [&](const std::vector<float>& c, std::size_t p) {
         const float a = c[p * field.samples + k0];
         const float b = c[p * field.samples + k1];
@@ -78,7 +90,8 @@ Expected<void, SynthesisError> sample_field(const Field& field, const TaylorGrid
 
 Expected<TaylorHistory, SynthesisError> TaylorHistory::create(std::size_t points,
                                                               std::size_t capacity, double dt_s,
-                                                              double spacing_m) {
+                                                              double spacing_m,
+                                                              LateralDomain lateral) {
   if (points == 0 || capacity < 2) {
     return unexpected(SynthesisError{SynthesisErrc::kInvalidLength,
                                      "TaylorHistory: needs points >= 1 and capacity >= 2"});
@@ -92,6 +105,7 @@ Expected<TaylorHistory, SynthesisError> TaylorHistory::create(std::size_t points
   h.capacity_ = capacity;
   h.dt_s_ = dt_s;
   h.spacing_m_ = spacing_m;
+  h.periodic_ = lateral == LateralDomain::kPeriodic;
   h.u_.assign(points * capacity, 0.0f);
   h.v_.assign(points * capacity, 0.0f);
   return h;
@@ -138,7 +152,7 @@ Expected<void, SynthesisError> TaylorHistory::sample(const TaylorGrid& grid,
     const std::size_t s0 = (newest + capacity_ - l0) % capacity_;  // newer of the two
     const std::size_t s1 = (newest + capacity_ - l1) % capacity_;
     for (std::size_t j = 0; j < grid.ny; ++j) {
-      const Stencil s = lateral(static_cast<double>(j) * grid.dy_m, spacing_m_, points_);
+      const Stencil s = lateral(static_cast<double>(j) * grid.dy_m, spacing_m_, points_, periodic_);
       auto at = [&](const std::vector<float>& c, std::size_t p) {
         const float a = c[s0 * points_ + p];
         const float b = c[s1 * points_ + p];

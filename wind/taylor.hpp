@@ -4,7 +4,8 @@
 // distance x is the line's value x/U seconds earlier:
 //   value(x, y, t) = series(y, t - x / U),
 // with linear interpolation in y between the lateral points (spacing_m apart, y clamped to the
-// line's extent) and linear interpolation in time between samples.
+// line's extent, or wrapped with period points * spacing_m on a periodic lateral domain) and
+// linear interpolation in time between samples.
 //
 // Grids: nx x ny nodes at x_i = i dx_m (downstream, i < nx), y_j = j dy_m (lateral, j < ny),
 // written row-major out[j * nx + i].
@@ -38,9 +39,10 @@ Expected<void, SynthesisError> sample_field(const Field& field, const TaylorGrid
 // only in create(). Thread-compatible.
 class TaylorHistory {
  public:
-  // Requires points >= 1, capacity >= 2, dt_s > 0, spacing_m > 0.
-  static Expected<TaylorHistory, SynthesisError> create(std::size_t points, std::size_t capacity,
-                                                        double dt_s, double spacing_m);
+  // Requires points >= 1, capacity >= 2, dt_s > 0, spacing_m > 0. kPeriodic wraps y.
+  static Expected<TaylorHistory, SynthesisError> create(
+      std::size_t points, std::size_t capacity, double dt_s, double spacing_m,
+      LateralDomain lateral = LateralDomain::kLine);
 
   // Appends `samples` steps; u and v are time-major [k * points + p] with samples * points values.
   Expected<void, SynthesisError> push(std::size_t samples, std::span<const float> u,
@@ -60,6 +62,7 @@ class TaylorHistory {
   TaylorHistory() = default;
   std::size_t points_ = 0, capacity_ = 0, head_ = 0, filled_ = 0;
   double dt_s_ = 1.0, spacing_m_ = 1.0;
+  bool periodic_ = false;
   std::vector<float> u_, v_;  // [slot * points + p]
 };
 
