@@ -15,11 +15,24 @@ bool HighBand::valid_model(const wind::SpectrumModel& m) {
   return m.mean_speed_ms > 0 && m.height_m > 0 && m.ustar_ms > 0;
 }
 
+// The coherence models' embeddings never need clipping (docs/synthesis.md); if one ever does,
+// the field's coherence is not exactly the model's, and that must be visible.
+void HighBand::warn_if_clipped(const wind::StreamGenerator& gen, std::size_t before) {
+  const wind::EmbeddingStats& s = gen.embedding_stats();
+  if (s.clipped > before) {
+    log::warning("field",
+                 "coherence embedding: {} negative eigenvalues clipped to 0 (most negative {:.3g} "
+                 "of the mean) in {} rows so far: the field's coherence departs from the model",
+                 s.clipped - before, s.min_eigenvalue, s.rows);
+  }
+}
+
 Expected<std::unique_ptr<HighBand>, std::string> HighBand::start(
     const wind::StreamGenerator::Config& config, const wind::SpectrumModel& u_model,
     const wind::SpectrumModel& v_model, std::size_t ahead_steps) {
   auto gen = wind::StreamGenerator::create(config, u_model, v_model);
   if (!gen) return unexpected("stream generator: " + gen.error().message);
+  warn_if_clipped(*gen, 0);
   std::unique_ptr<HighBand> hb(
       new HighBand(std::move(*gen), std::max<std::size_t>(ahead_steps, 1)));
   hb->worker_ = std::thread([p = hb.get()] { p->run(); });
@@ -51,8 +64,10 @@ void HighBand::run() {
       swap.swap(swap_);
     }
     if (swap) {
+      const std::size_t clipped = gen_.embedding_stats().clipped;
       auto r = gen_.set_models(swap->u, swap->v, swap->crossfade_s);
       if (!r) log::error("field", "model swap refused by the generator: {}", r.error().message);
+      warn_if_clipped(gen_, clipped);
     }
     auto r = gen_.next(kChunkSteps, u, v);
     if (!r) {

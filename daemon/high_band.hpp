@@ -44,6 +44,7 @@ class HighBand {
  private:
   HighBand(wind::StreamGenerator gen, std::size_t ahead_steps);
   void run();
+  static void warn_if_clipped(const wind::StreamGenerator& gen, std::size_t before);
 
   struct Swap {
     wind::SpectrumModel u, v;

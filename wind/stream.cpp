@@ -341,6 +341,10 @@ Expected<void, SynthesisError> StreamGenerator::set_models(const SpectrumModel& 
   return {};
 }
 
+const EmbeddingStats& StreamGenerator::embedding_stats() const {
+  return impl_->designer->stats();
+}
+
 std::uint64_t StreamGenerator::samples_emitted() const {
   return impl_->emitted;
 }

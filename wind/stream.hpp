@@ -98,6 +98,10 @@ class StreamGenerator {
   Expected<void, SynthesisError> set_models(const SpectrumModel& u_model,
                                             const SpectrumModel& v_model, double crossfade_s);
 
+  // The circulant embeddings of every filter design so far (create() and each set_models()):
+  // rows computed and negative eigenvalues clipped. Always zero rows without coherence.
+  const EmbeddingStats& embedding_stats() const;
+
   std::uint64_t samples_emitted() const;
   bool swapping() const;  // a model cross-fade is in progress
 

@@ -97,6 +97,33 @@ TEST(TaylorHistory, SamplesTheStreamLaggedByXOverU) {
   EXPECT_NEAR(u[0], 30.0f, kExact);
 }
 
+// A periodic lateral domain wraps y with period points x spacing: rows past the last point
+// interpolate towards point 0 and repeat with the period; a line clamps them to its last point.
+TEST(TaylorHistory, APeriodicDomainWrapsYAndALineClamps) {
+  constexpr std::size_t kPoints = 4;
+  constexpr double kSpacing = 0.5;
+  const float u[kPoints] = {0.0f, 1.0f, 2.0f, 3.0f};
+  const float v[kPoints] = {0.0f, 0.0f, 0.0f, 0.0f};
+  const TaylorGrid grid{1, 12, 1.0, 0.25};  // y = 0 .. 2.75 m: 1.4 periods of 2 m
+  std::vector<float> out_u(12), out_v(12);
+  for (LateralDomain lateral : {LateralDomain::kPeriodic, LateralDomain::kLine}) {
+    auto h = TaylorHistory::create(kPoints, 4, 0.1, kSpacing, lateral);
+    ASSERT_TRUE(h);
+    ASSERT_TRUE(h->push(1, u, v));
+    ASSERT_TRUE(h->sample(grid, 1.0, 0.0, out_u, out_v));
+    for (std::size_t j = 0; j < 12; ++j) {
+      const double pos = static_cast<double>(j) * 0.25 / kSpacing;  // in points
+      double expected = std::min(pos, 3.0);
+      if (lateral == LateralDomain::kPeriodic) {
+        const double wrapped = std::fmod(pos, 4.0);
+        // Between point 3 and point 0 (the seam) the value goes from 3 back to 0.
+        expected = wrapped <= 3.0 ? wrapped : 3.0 * (4.0 - wrapped);
+      }
+      EXPECT_NEAR(out_u[j], expected, kExact) << lateral_domain_name(lateral) << " row " << j;
+    }
+  }
+}
+
 TEST(TaylorHistory, RejectsBadUse) {
   EXPECT_FALSE(TaylorHistory::create(0, 10, 1.0, 1.0));
   EXPECT_FALSE(TaylorHistory::create(1, 1, 1.0, 1.0));
