@@ -130,7 +130,8 @@ TEST(CliSynth, MeasuredLowBandIsSharedByEveryPoint) {
       m << k << "," << 3.81 + 2.0 * std::sin(2 * std::numbers::pi * 5 * k / 1024.0) << "\n";
   }
   // Independent points, so that only Step 3 can make them correlated.
-  const std::string base = "--preset case1 --coherence none --points 2 --samples 2048 --dt 0.5 --out ";
+  const std::string base =
+      "--preset case1 --coherence none --points 2 --samples 2048 --dt 0.5 --out ";
   ASSERT_EQ(synth("--lowcut 0.03 --measured " + measured + " " + base + dir.file("s.csv")), 0);
   ASSERT_EQ(synth(base + dir.file("n.csv")), 0);
   const Csv shared = read_csv(dir.file("s.csv")), alone = read_csv(dir.file("n.csv"));

@@ -217,11 +217,10 @@ int run_synth(const SynthOptions& opt) {
     std::fprintf(stderr,
                  "windlog synth: coherence %s (C_u %g, C_v %g), %s lateral domain, spacing %g m, "
                  "embedding torus %zu points, clipped eigenvalues u %zu v %zu of %zu rows each\n",
-                 std::string(wind::coherence_kind_name(coherence.kind)).c_str(),
-                 coherence.decay_u, coherence.decay_v,
-                 std::string(wind::lateral_domain_name(fo.lateral)).c_str(), fo.spacing_m,
-                 field->torus_points, field->embedding[0].clipped, field->embedding[1].clipped,
-                 field->embedding[0].rows);
+                 std::string(wind::coherence_kind_name(coherence.kind)).c_str(), coherence.decay_u,
+                 coherence.decay_v, std::string(wind::lateral_domain_name(fo.lateral)).c_str(),
+                 fo.spacing_m, field->torus_points, field->embedding[0].clipped,
+                 field->embedding[1].clipped, field->embedding[0].rows);
   }
   return kExitOk;
 }

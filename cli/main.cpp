@@ -158,12 +158,12 @@ int main(int argc, char** argv) {
                         "Scale to this height with the power law (Eq. 1), m");
   synth_cmd->add_option("--spacing", synth.spacing_m, "Lateral point spacing, m")
       ->capture_default_str();
-  synth_cmd->add_option("--coherence", synth.coherence,
-                        "Lateral coherence: davenport, iec or none (independent points)")
+  synth_cmd
+      ->add_option("--coherence", synth.coherence,
+                   "Lateral coherence: davenport, iec or none (independent points)")
       ->capture_default_str();
   synth_cmd->add_option("--decay", synth.decay, "Davenport decay C_u,C_v (default 10,6.5)");
-  synth_cmd->add_option("--lateral", synth.lateral,
-                        "line, or periodic (the points tile across y)")
+  synth_cmd->add_option("--lateral", synth.lateral, "line, or periodic (the points tile across y)")
       ->capture_default_str();
   synth_cmd->add_option("--out", synth.out, "Output CSV, or - for stdout")->required();
   synth_cmd->callback([&] { rc = run_synth(synth); });

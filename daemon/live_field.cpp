@@ -50,8 +50,8 @@ Expected<std::unique_ptr<LiveField>, std::string> LiveField::create(const LiveFi
                    "field.spacing_m = {} m is too coarse for {} coherence: neighbouring points "
                    "are only {:.3f} coherent at the {} Hz cut-off at {} m/s, so the field's "
                    "points come out effectively independent",
-                   opt.spacing_m, wind::coherence_kind_name(opt.coherence.kind), c,
-                   opt.lowcut_hz, u.mean_speed_ms);
+                   opt.spacing_m, wind::coherence_kind_name(opt.coherence.kind), c, opt.lowcut_hz,
+                   u.mean_speed_ms);
     }
   }
   const auto ahead_steps = static_cast<std::size_t>(std::ceil(opt.ahead_s * opt.rate_hz));

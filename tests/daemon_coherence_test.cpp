@@ -153,10 +153,11 @@ TEST(DaemonCoherence, StreamedFramesAreCoherentAcrossTheWindAsTheModelSays) {
         const auto seeds = static_cast<double>(kReferenceSeeds);
         const double sd = sp.standard_error() * std::sqrt(seeds);
         const double measured = spectra.coherence(kSeparations[s], bands[b], false);
-        std::printf("%s %4.1f m [%4.2f, %4.2f) Hz: streamed %.3f reference %.3f model %.3f "
-                    "(sd %.3f)\n",
-                    comp == 0 ? "u" : "v", d, bands[b].low_hz, bands[b].high_hz, measured,
-                    sp.mean(), expected, sd);
+        std::printf(
+            "%s %4.1f m [%4.2f, %4.2f) Hz: streamed %.3f reference %.3f model %.3f "
+            "(sd %.3f)\n",
+            comp == 0 ? "u" : "v", d, bands[b].low_hz, bands[b].high_hz, measured, sp.mean(),
+            expected, sd);
         // Power: where the model is strongly coherent, independent points (0) would fail.
         if (s == 0 && b == 0) {
           EXPECT_GT(expected - kDeviations * sd, 0.2);

@@ -32,7 +32,8 @@ constexpr double kMaxGapFraction = 0.01;   // ticks the hub may skip on a loaded
 TEST(DaemonPsd, StreamedTurbulenceMatchesTheModelPerOctave) {
   TempDir tmp;
   Station st;
-  ASSERT_TRUE(st.start(tmp.path(), {}, {"--field.seed", "7", "--field.coherence", "none"}, /*with_sim=*/false))
+  ASSERT_TRUE(st.start(tmp.path(), {}, {"--field.seed", "7", "--field.coherence", "none"},
+                       /*with_sim=*/false))
       << st.daemon_log();
   WsClient c;
   ASSERT_TRUE(c.connect(st.port));

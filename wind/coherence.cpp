@@ -42,9 +42,9 @@ std::string_view coherence_kind_name(CoherenceKind kind) {
 Expected<CoherenceKind, SynthesisError> parse_coherence_kind(std::string_view name) {
   for (auto k : {CoherenceKind::kNone, CoherenceKind::kDavenport, CoherenceKind::kIec})
     if (name == coherence_kind_name(k)) return k;
-  return unexpected(SynthesisError{SynthesisErrc::kInvalidModel,
-                                   "unknown coherence model '" + std::string(name) +
-                                       "' (davenport, iec or none)"});
+  return unexpected(SynthesisError{
+      SynthesisErrc::kInvalidModel,
+      "unknown coherence model '" + std::string(name) + "' (davenport, iec or none)"});
 }
 
 std::string_view lateral_domain_name(LateralDomain domain) {
@@ -54,17 +54,17 @@ std::string_view lateral_domain_name(LateralDomain domain) {
 Expected<LateralDomain, SynthesisError> parse_lateral_domain(std::string_view name) {
   for (auto d : {LateralDomain::kLine, LateralDomain::kPeriodic})
     if (name == lateral_domain_name(d)) return d;
-  return unexpected(SynthesisError{
-      SynthesisErrc::kInvalidModel,
-      "unknown lateral domain '" + std::string(name) + "' (line or periodic)"});
+  return unexpected(
+      SynthesisError{SynthesisErrc::kInvalidModel,
+                     "unknown lateral domain '" + std::string(name) + "' (line or periodic)"});
 }
 
 Expected<void, SynthesisError> check_coherence(const CoherenceModel& model) {
   for (double c : {model.decay_u, model.decay_v}) {
     if (!(c >= 0) || !std::isfinite(c)) {
-      return unexpected(SynthesisError{
-          SynthesisErrc::kInvalidModel,
-          "coherence decay must be a finite number >= 0, got " + std::to_string(c)});
+      return unexpected(
+          SynthesisError{SynthesisErrc::kInvalidModel,
+                         "coherence decay must be a finite number >= 0, got " + std::to_string(c)});
     }
   }
   return {};
@@ -99,8 +99,8 @@ Expected<void, SynthesisError> parse_coherence_decay(std::string_view text, Cohe
 }
 
 double iec_coherence_scale_m(double height_m) {
-  const double lambda1 = height_m <= kIecLambdaHeightLimitM ? kIecLambdaPerHeight * height_m
-                                                            : kIecLambdaAboveLimitM;
+  const double lambda1 =
+      height_m <= kIecLambdaHeightLimitM ? kIecLambdaPerHeight * height_m : kIecLambdaAboveLimitM;
   return kIecScalePerLambda * lambda1;
 }
 
@@ -146,8 +146,8 @@ CirculantEmbedding::CirculantEmbedding(std::size_t torus_points)
     : torus_(torus_points), impl_(std::make_unique<Impl>()) {
   impl_->row = FftwBuffer<double>(torus_);
   impl_->spectrum = FftwBuffer<std::complex<double>>(torus_ / 2 + 1);
-  impl_->plan = FftwPlan<double>::r2c(torus_, impl_->row.data(), impl_->spectrum.data(),
-                                      FFTW_ESTIMATE);
+  impl_->plan =
+      FftwPlan<double>::r2c(torus_, impl_->row.data(), impl_->spectrum.data(), FFTW_ESTIMATE);
 }
 
 CirculantEmbedding::~CirculantEmbedding() = default;

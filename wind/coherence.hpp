@@ -81,8 +81,8 @@ double neighbour_coherence(const CoherenceModel& model, double spacing_m, double
 std::size_t embedding_size(std::size_t points, LateralDomain domain);
 
 struct EmbeddingStats {
-  std::size_t rows = 0;     // eigenvalue rows computed (frequencies x components)
-  std::size_t clipped = 0;  // negative eigenvalues set to 0
+  std::size_t rows = 0;         // eigenvalue rows computed (frequencies x components)
+  std::size_t clipped = 0;      // negative eigenvalues set to 0
   double min_eigenvalue = 0.0;  // the most negative eigenvalue seen (relative to lambda's mean)
 };
 

@@ -28,8 +28,8 @@ TEST(Coherence, DecayParsesTwoFiniteNonNegativeNumbers) {
   EXPECT_EQ(m.decay_u, 12.0);
   EXPECT_EQ(m.decay_v, 8.5);
   // Table of refusals; the model is left as it was.
-  for (const char* text : {"", "12", "12,", ",3", "a,b", "1,2,3", "-1,2", "2,-0.5", "nan,1",
-                           "1,inf", "1 ,2x"}) {
+  for (const char* text :
+       {"", "12", "12,", ",3", "a,b", "1,2,3", "-1,2", "2,-0.5", "nan,1", "1,inf", "1 ,2x"}) {
     CoherenceModel before = m;
     EXPECT_FALSE(parse_coherence_decay(text, m)) << text;
     EXPECT_EQ(m.decay_u, before.decay_u) << text;
@@ -54,8 +54,9 @@ TEST(Coherence, ModelsAreTheirFormulas) {
   EXPECT_DOUBLE_EQ(iec_coherence_scale_m(3.0), 8.1 * 0.7 * 3.0);
   EXPECT_DOUBLE_EQ(iec_coherence_scale_m(90.0), 8.1 * 42.0);
   const double lc = iec_coherence_scale_m(z);
-  EXPECT_DOUBLE_EQ(coherence(iec, 0, d, n, U, z),
-                   std::exp(-12.0 * std::sqrt(std::pow(n * d / U, 2) + std::pow(0.12 * d / lc, 2))));
+  EXPECT_DOUBLE_EQ(
+      coherence(iec, 0, d, n, U, z),
+      std::exp(-12.0 * std::sqrt(std::pow(n * d / U, 2) + std::pow(0.12 * d / lc, 2))));
   CoherenceModel none{};
   EXPECT_EQ(coherence(none, 0, d, n, U, z), 0.0);
   for (const auto& m : {dav, iec, none}) {
@@ -98,8 +99,9 @@ TEST(CirculantEmbedding, EigenvaluesAreTheRowsSpectrumAndNonNegativeForTheModels
             for (std::size_t j = 0; j < p; ++j) {
               std::complex<double> back = 0;
               for (std::size_t q = 0; q < p; ++q)
-                back += lambda[q] * std::polar(1.0, 2 * std::numbers::pi * static_cast<double>(q * j) /
-                                                        static_cast<double>(p));
+                back +=
+                    lambda[q] * std::polar(1.0, 2 * std::numbers::pi * static_cast<double>(q * j) /
+                                                    static_cast<double>(p));
               EXPECT_NEAR(back.real() / static_cast<double>(p), row[std::min(j, p - j)], 1e-12)
                   << "M " << m << " n " << n << " spacing " << spacing;
             }

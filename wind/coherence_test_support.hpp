@@ -3,8 +3,8 @@
 // over seeds, for the coherence tests of the field and the stream.
 //
 // Estimator: every point's series is cut into segments (Hann-windowed, unless the series is
-// periodic like an IFFT block and the segment is all of it), transformed, and for the pairs (p, p + s) (wrapping on a periodic
-// domain) summed over segments, pairs and the band's bins:
+// periodic like an IFFT block and the segment is all of it), transformed, and for the pairs (p, p +
+// s) (wrapping on a periodic domain) summed over segments, pairs and the band's bins:
 //   coh_hat = sum Re(X_p conj X_{p+s}) / sqrt(sum |X_p|^2 sum |X_{p+s}|^2).
 // Its expectation is the band's PSD-weighted model coherence, sum S_k coh_k / sum S_k, up to a
 // bias of order 1 / (independent terms), far below its spread here; the tests measure that
@@ -49,10 +49,9 @@ class LineSpectra {
         for (std::size_t j = 0; j < segment; ++j) mean += series[p][at + j];
         mean /= static_cast<double>(segment);
         for (std::size_t j = 0; j < segment; ++j) {
-          const double w =
-              !hann ? 1.0
-                    : 0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(j) /
-                                           static_cast<double>(segment));
+          const double w = !hann ? 1.0
+                                 : 0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(j) /
+                                                        static_cast<double>(segment));
           in[j] = w * (series[p][at + j] - mean);
         }
         plan.execute();

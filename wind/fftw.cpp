@@ -79,11 +79,11 @@ FftwPlan<Real> FftwPlan<Real>::c2c_batch(std::size_t n, std::size_t howmany, Com
 }
 
 template <class Real>
-FftwPlan<Real> FftwPlan<Real>::hc2r_columns(std::size_t n, std::size_t howmany, Real* in,
-                                            Real* out, unsigned flags) {
+FftwPlan<Real> FftwPlan<Real>::hc2r_columns(std::size_t n, std::size_t howmany, Real* in, Real* out,
+                                            unsigned flags) {
   const std::lock_guard lock(planner_mutex());
-  return FftwPlan(Planner<Real>::hc2r_columns(static_cast<int>(n), static_cast<int>(howmany), in,
-                                              out, flags));
+  return FftwPlan(
+      Planner<Real>::hc2r_columns(static_cast<int>(n), static_cast<int>(howmany), in, out, flags));
 }
 
 template <class Real>

@@ -101,8 +101,8 @@ class FftwBuffer {
 
 // A plan for one 1-D real transform of n points: r2c (n reals to n/2 + 1 complex bins) or c2r
 // (the reverse, unnormalised, destroying its input as FFTW's c2r does); or for a batch of 1-D
-// transforms across a 2-D array (c2c_batch, hc2r_columns) for the coherent field. Made on the buffers
-// given; execute() runs it on those, execute_r2c/execute_c2r on others of the same size and
+// transforms across a 2-D array (c2c_batch, hc2r_columns) for the coherent field. Made on the
+// buffers given; execute() runs it on those, execute_r2c/execute_c2r on others of the same size and
 // the same fftw_alignment_of() (FFTW's new-array execute rule). Move-only; an empty plan
 // (default-constructed, moved from, or a planning failure) converts to false and must not be
 // executed.
@@ -117,8 +117,8 @@ class FftwPlan {
   static FftwPlan c2r(std::size_t n, Complex* in, Real* out, unsigned flags);
   // `howmany` contiguous complex transforms of n points (transform t at in + t n), sign
   // FFTW_BACKWARD (e^{+2 pi i jk/n}) or FFTW_FORWARD, unnormalised; in == out is allowed.
-  static FftwPlan c2c_batch(std::size_t n, std::size_t howmany, Complex* in, Complex* out,
-                            int sign, unsigned flags);
+  static FftwPlan c2c_batch(std::size_t n, std::size_t howmany, Complex* in, Complex* out, int sign,
+                            unsigned flags);
   // `howmany` halfcomplex-to-real transforms of n points down the columns of a row-major
   // n x howmany array (element j of column t at in[j * howmany + t]), in place or not: FFTW's
   // HC2R, x_p = sum_q X_q e^{2 pi i qp/n} from r_0 .. r_{n/2}, i_{(n+1)/2 - 1} .. i_1.

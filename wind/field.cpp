@@ -174,9 +174,9 @@ Expected<void, SynthesisError> FieldGenerator::generate(const SpectrumModel& u_m
   }
   WINDLOG_TRY(check_coherence(opt.coherence));
   if (!(opt.spacing_m > 0) || !std::isfinite(opt.spacing_m)) {
-    return unexpected(SynthesisError{SynthesisErrc::kInvalidLength,
-                                     "field: spacing_m must be > 0, got " +
-                                         std::to_string(opt.spacing_m)});
+    return unexpected(
+        SynthesisError{SynthesisErrc::kInvalidLength,
+                       "field: spacing_m must be > 0, got " + std::to_string(opt.spacing_m)});
   }
   if (!low_band.empty() && low_band.size() != opt.samples) {
     return unexpected(SynthesisError{SynthesisErrc::kSizeMismatch,
@@ -208,14 +208,14 @@ Expected<void, SynthesisError> FieldGenerator::generate(const SpectrumModel& u_m
   const std::size_t n = g.samples;
   if (opt.coherence.kind != CoherenceKind::kNone && g.points > 1) {
     if (!g.coherent || g.coherent->domain() != opt.lateral) {
-      g.coherent = std::make_unique<detail::CoherentFieldPath>(g.points, g.samples, opt.lateral,
-                                                               g.measure);
+      g.coherent =
+          std::make_unique<detail::CoherentFieldPath>(g.points, g.samples, opt.lateral, g.measure);
       if (!g.coherent->ok()) {
         g.coherent.reset();
-        return unexpected(SynthesisError{
-            SynthesisErrc::kInvalidLength,
-            "field: cannot plan the coherent " + std::to_string(g.points) + " x " +
-                std::to_string(g.samples) + " synthesis"});
+        return unexpected(SynthesisError{SynthesisErrc::kInvalidLength,
+                                         "field: cannot plan the coherent " +
+                                             std::to_string(g.points) + " x " +
+                                             std::to_string(g.samples) + " synthesis"});
       }
     }
     detail::CoherentFieldPath& c = *g.coherent;

@@ -7,12 +7,12 @@
 // Section 3.2, which ignores spatial correlation) they are independent, as follows. Taylor
 // sampling is in wind/taylor.hpp.
 //
-// Independent points: point p's series depend only on (seed, p): FloatNormalGenerator::for_stream(seed, 2p) for u
-// and 2p+1 for v (wind/rng.hpp), whose draws 2k-2 and 2k-1 are Re and Im of bin k = 1 .. N/2.
-// Single precision throughout (the output is float): float amplitudes, float normals scaled
-// straight into the fftwf input, the mean in the DC bin, and one fftwf c2r plan run point by
-// point that writes each point's series directly into the Field, so a point's whole pipeline
-// stays in cache and nothing is converted or copied afterwards.
+// Independent points: point p's series depend only on (seed, p):
+// FloatNormalGenerator::for_stream(seed, 2p) for u and 2p+1 for v (wind/rng.hpp), whose draws 2k-2
+// and 2k-1 are Re and Im of bin k = 1 .. N/2. Single precision throughout (the output is float):
+// float amplitudes, float normals scaled straight into the fftwf input, the mean in the DC bin, and
+// one fftwf c2r plan run point by point that writes each point's series directly into the Field, so
+// a point's whole pipeline stays in cache and nothing is converted or copied afterwards.
 
 #include <cstddef>
 #include <cstdint>

@@ -95,8 +95,7 @@ TEST_P(FieldCoherence, SampleCoherenceMatchesTheModelAtOneToEightSpacings) {
         const double expected = grid.expected(
             bands[b], [&](double n) { return models[c].psd(n); },
             [&](double n) {
-              return coherence(opt.coherence, c, d, n, models[0].mean_speed_ms,
-                               models[0].height_m);
+              return coherence(opt.coherence, c, d, n, models[0].mean_speed_ms, models[0].height_m);
             });
         const testing::SeedSpread& sp = spread[(c * 4 + s) * bands.size() + b];
         EXPECT_LT(sp.standard_error(), kMaxStandardError);
@@ -175,7 +174,8 @@ TEST(FieldCoherencePeriodic, TheSeamIsOneSpacingAndTheFieldTiles) {
       if (lateral == LateralDomain::kPeriodic) {
         EXPECT_EQ(f.torus_points, kPoints);
         seam.values.push_back(pair.coherence(1, band, false));
-        neighbours.values.push_back(testing::LineSpectra(r, kDt, kSamples, false).coherence(1, band, false));
+        neighbours.values.push_back(
+            testing::LineSpectra(r, kDt, kSamples, false).coherence(1, band, false));
       } else {
         line_ends.values.push_back(pair.coherence(1, band, false));
       }
@@ -183,8 +183,8 @@ TEST(FieldCoherencePeriodic, TheSeamIsOneSpacingAndTheFieldTiles) {
   }
   EXPECT_NEAR(seam.mean(), neighbours.mean(),
               kStandardErrors * std::hypot(seam.standard_error(), neighbours.standard_error()));
-  const double far = std::exp(-kDefaultDavenportDecayU * 0.1 * (kPoints - 1) * kSpacingM /
-                              u_model.mean_speed_ms);
+  const double far =
+      std::exp(-kDefaultDavenportDecayU * 0.1 * (kPoints - 1) * kSpacingM / u_model.mean_speed_ms);
   EXPECT_GT(neighbours.mean(), 0.8);
   EXPECT_LT(line_ends.mean(), neighbours.mean() - 0.5);
   EXPECT_GE(line_ends.mean(), -kStandardErrors * line_ends.standard_error() - far);

@@ -53,8 +53,8 @@ struct CoherentFieldPath::Impl {
         embedding(torus) {}
 };
 
-CoherentFieldPath::CoherentFieldPath(std::size_t points, std::size_t samples,
-                                     LateralDomain domain, bool measure)
+CoherentFieldPath::CoherentFieldPath(std::size_t points, std::size_t samples, LateralDomain domain,
+                                     bool measure)
     : impl_(std::make_unique<Impl>(points, samples, domain)) {
   Impl& s = *impl_;
   const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
@@ -93,8 +93,8 @@ void CoherentFieldPath::prepare(int component, std::span<const double> amp,
                                 double mean_speed_ms, double height_m) {
   Impl& s = *impl_;
   Table& t = s.table[component];
-  if (t.valid && same_coherence(t.coherence, model) && t.spacing_m == spacing_m &&
-      t.dt_s == dt_s && t.mean_speed_ms == mean_speed_ms && t.height_m == height_m &&
+  if (t.valid && same_coherence(t.coherence, model) && t.spacing_m == spacing_m && t.dt_s == dt_s &&
+      t.mean_speed_ms == mean_speed_ms && t.height_m == height_m &&
       std::equal(amp.begin(), amp.end(), t.amp.begin(), t.amp.end()))
     return;
   t.amp.assign(amp.begin(), amp.end());
@@ -124,8 +124,8 @@ void CoherentFieldPath::synthesize(int component, std::uint64_t seed, float dc, 
   Impl& s = *impl_;
   const std::size_t P = s.torus;
   const float* scale = s.table[component].scale.data();
-  auto normals =
-      FloatNormalGenerator::for_stream(seed, kCoherentStreamBase + static_cast<unsigned>(component));
+  auto normals = FloatNormalGenerator::for_stream(
+      seed, kCoherentStreamBase + static_cast<unsigned>(component));
   auto* z = reinterpret_cast<float*>(s.chunk.data());
   for (std::size_t k0 = 1; k0 <= s.half; k0 += kBinsPerChunk) {
     const std::size_t bins = std::min(kBinsPerChunk, s.half - k0 + 1);
@@ -145,7 +145,7 @@ void CoherentFieldPath::synthesize(int component, std::uint64_t seed, float dc, 
   const std::size_t n = s.samples;
   for (std::size_t p = 0; p < s.points; ++p) {
     std::complex<float>* spectrum = s.rows.data() + p * s.stride;
-    spectrum[0] = {dc, 0.0f};  // c2r adds X_0 to every sample (unnormalised)
+    spectrum[0] = {dc, 0.0f};     // c2r adds X_0 to every sample (unnormalised)
     spectrum[s.half].imag(0.0f);  // the Nyquist bin of a real series is real: keep Re y
     float* row = out + p * n;
     if (FftwPlan<float>::alignment_of(row) == s.series_alignment) {

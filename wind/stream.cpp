@@ -60,8 +60,8 @@ struct StreamGenerator::Impl {
   detail::LateralLayout layout;
   std::unique_ptr<detail::FilterDesigner> designer;
   FftwPlan<float> lateral;  // HC2R of length P down the columns of a series-major block
-  Component comp[2];    // u, v
-  std::size_t pos = 0;  // read position in the current block, 0 .. hop
+  Component comp[2];        // u, v
+  std::size_t pos = 0;      // read position in the current block, 0 .. hop
   std::uint64_t emitted = 0;
   bool swapping = false;
   std::uint64_t swap_start = 0;
@@ -105,8 +105,7 @@ struct StreamGenerator::Impl {
       for (std::size_t k = 0; k < f.bins; ++k) product[k] = spectrum[k] * f.gain_one[k];
     } else {
       const float* g = f.gain_many.data() + which * f.bins;
-      for (std::size_t k = 0; k < f.bins; ++k)
-        product[k] = spectrum[k] * static_cast<double>(g[k]);
+      for (std::size_t k = 0; k < f.bins; ++k) product[k] = spectrum[k] * static_cast<double>(g[k]);
     }
     c2r.execute_c2r(product.data(), window.data());
     // Valid outputs of the circular convolution with taps |j| < N/4 start at N/4.
@@ -198,9 +197,9 @@ Expected<StreamGenerator, SynthesisError> StreamGenerator::create(const Config& 
     return unexpected(SynthesisError{ok.error().code, "StreamGenerator: " + ok.error().message});
   }
   if (!(config.spacing_m > 0) || !std::isfinite(config.spacing_m)) {
-    return unexpected(SynthesisError{SynthesisErrc::kInvalidLength,
-                                     "StreamGenerator: spacing_m must be > 0, got " +
-                                         std::to_string(config.spacing_m)});
+    return unexpected(SynthesisError{
+        SynthesisErrc::kInvalidLength,
+        "StreamGenerator: spacing_m must be > 0, got " + std::to_string(config.spacing_m)});
   }
 
   auto impl = std::make_unique<Impl>();

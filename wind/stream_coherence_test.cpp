@@ -56,8 +56,7 @@ std::vector<std::vector<double>> take(StreamGenerator& g, std::size_t samples, b
 // model's band-weighted coherence at mean speed `mean_ms`, PSD weights from `psd`.
 struct CoherenceCheck {
   std::vector<testing::Band> bands = testing::octaves(2 * kLowcutHz, 0.5 / kDt);
-  std::vector<testing::SeedSpread> spread =
-      std::vector<testing::SeedSpread>(4 * bands.size());
+  std::vector<testing::SeedSpread> spread = std::vector<testing::SeedSpread>(4 * bands.size());
 
   void add(const std::vector<std::vector<double>>& series) {
     const testing::LineSpectra spectra(series, kDt, kSegment, true);

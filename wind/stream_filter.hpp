@@ -44,8 +44,8 @@ double bank_covariance(const FilterBank& a, const FilterBank& b, std::size_t m);
 void blend_bank(FilterBank& a, const FilterBank& b, double x, double g, std::size_t m);
 
 struct LateralLayout {
-  std::size_t series = 0;  // P with coherence, else the points
-  std::size_t torus = 0;   // P (0 without coherence)
+  std::size_t series = 0;              // P with coherence, else the points
+  std::size_t torus = 0;               // P (0 without coherence)
   std::vector<std::size_t> filter_of;  // per series
 };
 LateralLayout lateral_layout(std::size_t points, const CoherenceModel& coherence,
