@@ -124,7 +124,7 @@ TEST(DaemonCoherence, StreamedFramesAreCoherentAcrossTheWindAsTheModelSays) {
       Lines lines(kPoints, std::vector<double>(kSamples));
       for (std::size_t k = 0; k < kSamples; ++k)
         for (std::size_t p = 0; p < kPoints; ++p)
-          lines[p][k] = (comp == 0 ? su : sv)[k * kPoints + p];
+          lines[p][k] = static_cast<double>((comp == 0 ? su : sv)[k * kPoints + p]);
       const wind::testing::LineSpectra spectra(lines, dt_s, kSamples, true);
       for (std::size_t s = 0; s < 4; ++s)
         for (std::size_t b = 0; b < bands.size(); ++b)

@@ -48,7 +48,7 @@ std::vector<std::vector<double>> take(StreamGenerator& g, std::size_t samples, b
   std::vector<std::vector<double>> out(kPoints, std::vector<double>(samples));
   const std::vector<float>& src = want_v ? v : u;
   for (std::size_t k = 0; k < samples; ++k)
-    for (std::size_t p = 0; p < kPoints; ++p) out[p][k] = src[k * kPoints + p];
+    for (std::size_t p = 0; p < kPoints; ++p) out[p][k] = static_cast<double>(src[k * kPoints + p]);
   return out;
 }
 
