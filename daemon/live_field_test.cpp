@@ -34,13 +34,13 @@ LiveFieldOptions options() {
   return o;
 }
 
-std::unique_ptr<LiveField> make_field() {
+std::unique_ptr<LiveField> make_field(const LiveFieldOptions& opt = options()) {
   Config c;
   c.site.height_m = kSensorM;
   c.site.roughness_m = 0.3;
   c.model.default_speed_ms = kInitialMs;
   const LiveModel m = default_model(c);
-  auto f = LiveField::create(options(), m.u, m.v);
+  auto f = LiveField::create(opt, m.u, m.v);
   if (!f) throw std::runtime_error(f.error());
   return std::move(*f);
 }
@@ -107,6 +107,42 @@ TEST(LiveField, LowBandFollowsTheMeasuredSpeed) {
   const auto f = decode(field->render(key(1, 1, 1, kSensorM), 0, field->field_time_s()));
   EXPECT_NEAR(f.header.mean_speed_ms, kMeasuredMs, 0.01);
   EXPECT_GT(field->lowband_delay_s(), 1.0);
+}
+
+// The log says when coherence cannot show: points too far apart to be coherent even at the
+// cut-off, a grid finer than the points (interpolated rows) or wider than their line (repeated
+// rows), each grid shape once. Periodic domains wrap instead, so a wider grid is fine there.
+TEST(LiveField, ASpacingOrGridTooCoarseForTheCoherenceIsLogged) {
+  LiveFieldOptions coarse = options();
+  coarse.spacing_m = 200.0;
+  ::testing::internal::CaptureStderr();
+  auto far = make_field(coarse);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find("too coarse"), std::string::npos);
+
+  auto field = make_field();  // 4 points 1 m apart: a 3 m line
+  ::testing::internal::CaptureStderr();
+  server::GroupKey fine = key(1, 4, 1, kSensorM);
+  fine.grid.dy_m = 0.25;
+  field->render(fine, 0, 100 * kDt);
+  server::GroupKey wide = key(1, 8, 1, kSensorM);  // 7 m
+  field->render(wide, 0, 100 * kDt);
+  field->render(wide, 1, 101 * kDt);
+  const std::string log = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find("finer than field.spacing_m"), std::string::npos) << log;
+  const auto first = log.find("7 m wide");
+  ASSERT_NE(first, std::string::npos) << log;
+  EXPECT_EQ(log.find("7 m wide", first + 1), std::string::npos) << "warned twice: " << log;
+
+  LiveFieldOptions periodic = options();
+  periodic.lateral = wind::LateralDomain::kPeriodic;
+  auto tiled = make_field(periodic);
+  ::testing::internal::CaptureStderr();
+  const auto f = decode(tiled->render(wide, 0, 100 * kDt));
+  EXPECT_EQ(::testing::internal::GetCapturedStderr().find("wide"), std::string::npos);
+  // Row 4 (y = 4 m) is point 0 again: the field tiles with period points x spacing.
+  EXPECT_EQ(f.u[4], f.u[0]);
+  EXPECT_EQ(f.v[4], f.v[0]);
+  EXPECT_NE(f.u[1], f.u[0]);
 }
 
 }  // namespace
