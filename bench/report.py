@@ -3,8 +3,9 @@
 
 Usage: report.py RUN_DIR OUT_JSON. RUN_DIR holds what scripts/bench wrote: Google Benchmark JSON
 (refit1024.json, refit_windows.json, field.json, store.json), the baselines' JSON
-(baseline_refit.json, baseline_refit_2point.json, baseline_field.json), loadgen.json and
-machine.json. Missing parts are reported as "not run" rather than failing the whole report.
+(baseline_refit.json, baseline_refit_2point.json, baseline_field.json, baseline_veers.json),
+fftwf_wisdom.txt (the FFTW plans bench_field ran with), loadgen.json and machine.json. Missing
+parts are reported as "not run" rather than failing the whole report.
 
 Ratios use CPU time (user + system of the benchmarked thread or process): the machine is shared,
 and CPU time is the part of wall time that does not depend on what else is running. Both are
@@ -144,8 +145,15 @@ def field(run_dir, table, res):
     doc = load(run_dir, "field.json")
     f = gb_median(doc, "BM_Field64x8192")
     t = gb_median(doc, "BM_FftwOnly64x8192")
+    coh = gb_median(doc, "BM_CoherentField64x8192")
     py = load(run_dir, "baseline_field.json")
+    veers = load(run_dir, "baseline_veers.json")
     out = {}
+    try:
+        with open(os.path.join(run_dir, "fftwf_wisdom.txt"), encoding="utf-8") as fh:
+            out["fftw_wisdom"] = fh.read().splitlines()
+    except OSError:
+        pass
     if not f:
         table.add("field", "BM_Field64x8192", "not run")
         res["field"] = out
@@ -154,17 +162,55 @@ def field(run_dir, table, res):
     table.add("field", "BM_Field64x8192 (u+v, 64 x 8192)", ms(f["cpu_s"]) + " cpu",
               ms(f["real_s"]) + " wall")
     if t:
+        # With the shared wisdom file both sides ran the recorded plans (bench/bench_field.cpp),
+        # so the reference no longer depends on what FFTW_MEASURE chose in this process.
         r = f["cpu_s"] / t["cpu_s"]
+        one_plan = "fftw_wisdom" in out
         out.update({"fftw_only_cpu_s": t["cpu_s"], "fftw_only_real_s": t["real_s"],
-                    "ratio_to_fftw": r, "target_fftw_met": r <= 1.5})
-        table.add("field", "field / FFTW transform-only", ms(f["cpu_s"]), ms(t["cpu_s"]),
-                  "<= 1.5x", f"{r:.2f}x {status(r <= 1.5)}")
+                    "ratio_to_fftw": r, "target_fftw_met": r <= 1.5, "shared_wisdom": one_plan})
+        table.add("field", "field / FFTW transform-only" + (" (shared plan)" if one_plan else ""),
+                  ms(f["cpu_s"]), ms(t["cpu_s"]), "<= 1.5x", f"{r:.2f}x {status(r <= 1.5)}")
     if py:
         s = py["cpu_s_per_field"] / f["cpu_s"]
         out.update({"numpy_cpu_s": py["cpu_s_per_field"], "numpy_wall_s": py["wall_s_per_field"],
                     "speedup_vs_numpy": s, "target_numpy_met": s >= 10})
         table.add("field", "numpy / field (speed-up)", ms(f["cpu_s"]),
                   ms(py["cpu_s_per_field"]) + " numpy", ">= 10x", f"{s:.1f}x {status(s >= 10)}")
+    if not coh:
+        table.add("field", "BM_CoherentField64x8192", "not run")
+        res["field"] = out
+        return
+    rc = coh["cpu_s"] / f["cpu_s"]
+    out.update({"coherent_cpu_s": coh["cpu_s"], "coherent_real_s": coh["real_s"],
+                "coherent_ratio_to_field": rc, "target_coherent_met": rc <= 2.5})
+    table.add("field", "BM_CoherentField64x8192 (Davenport, 0.5 m)", ms(coh["cpu_s"]) + " cpu",
+              ms(coh["real_s"]) + " wall")
+    table.add("field", "coherent / independent-point field", ms(coh["cpu_s"]), ms(f["cpu_s"]),
+              "<= 2.5x", f"{rc:.2f}x {status(rc <= 2.5)}")
+    if veers:
+        v = veers["cpu_s_per_field"] / coh["cpu_s"]
+        out.update({"veers_cpu_s": veers["cpu_s_per_field"],
+                    "veers_wall_s": veers["wall_s_per_field"],
+                    "veers_factor_cpu_s": veers.get("factor_cpu_s_per_field"),
+                    "veers_jitter_used": veers.get("jitter_used"),
+                    "veers_u_coherence_sample": veers.get("u_coherence_sample"),
+                    "veers_u_coherence_model": veers.get("u_coherence_model"),
+                    "speedup_vs_veers": v, "target_veers_met": v >= 50})
+        table.add("field", "Veers (numpy, Cholesky per bin) / coherent", ms(coh["cpu_s"]),
+                  ms(veers["cpu_s_per_field"]) + " numpy", ">= 50x", f"{v:.1f}x {status(v >= 50)}")
+        if veers.get("u_coherence_sample") is not None:
+            band = veers.get("coherence_band_hz", ["?", "?"])
+            table.add("field", f"Veers u coherence, 0.5 m, {band[0]}-{band[1]} Hz",
+                      f"{veers['u_coherence_sample']:.3f} sample",
+                      f"{veers['u_coherence_model']:.3f} model")
+        cached = veers.get("cached_factor_cpu_s_per_field")
+        if cached:
+            # No target: the method's cost is its factorisations; this row shows how much of
+            # the speed-up is caching (ours caches its eigenvalue tables) and how much method.
+            out.update({"veers_cached_factor_cpu_s": cached,
+                        "speedup_vs_veers_cached_factor": cached / coh["cpu_s"]})
+            table.add("field", "Veers, factors cached / coherent", ms(coh["cpu_s"]),
+                      ms(cached) + " numpy", "", f"{cached / coh['cpu_s']:.1f}x")
     res["field"] = out
 
 
