@@ -110,8 +110,11 @@ windlog::wind::SpectrumModel case1_model(windlog::wind::ModelKind kind) {
   return windlog::wind::paper_case_model(*windlog::wind::paper_case_by_name("case1"), kind);
 }
 
+// new_model: every field has a slightly different mean speed, so the generator recomputes its
+// tables (amplitudes and, with coherence, the embedding's eigenvalue scales) every time, as the
+// Veers baseline refactors its matrices every field; the fair twin of that baseline.
 void field(benchmark::State& state, windlog::wind::FftPlanning planning,
-           windlog::wind::CoherenceKind coherence) {
+           windlog::wind::CoherenceKind coherence, bool new_model = false) {
   using namespace windlog::wind;
   const bool measure = planning == FftPlanning::kMeasure;
   if (measure) import_shared_wisdom();
@@ -137,9 +140,14 @@ void field(benchmark::State& state, windlog::wind::FftPlanning planning,
     return;
   }
   if (measure) export_shared_wisdom();
+  SpectrumModel uu = u, vv = v;
   for (auto _ : state) {
     ++opt.seed;
-    if (!gen->generate(u, v, opt, {}, field)) {
+    if (new_model) {
+      // Alternating +-0.1 %: a new model every field, the same wind on average.
+      uu.mean_speed_ms = vv.mean_speed_ms = u.mean_speed_ms * (opt.seed % 2 == 0 ? 1.001 : 0.999);
+    }
+    if (!gen->generate(uu, vv, opt, {}, field)) {
       state.SkipWithError("generate failed");
       return;
     }
@@ -188,6 +196,14 @@ void BM_CoherentField64x8192(benchmark::State& state) {
   field(state, windlog::wind::FftPlanning::kMeasure, windlog::wind::CoherenceKind::kDavenport);
 }
 BENCHMARK(BM_CoherentField64x8192)->Unit(benchmark::kMillisecond);
+
+// The coherent field with a new model (so new coherence tables) every field: what the Veers
+// baseline, which refactors its matrices every field, is compared with.
+void BM_CoherentField64x8192NewModel(benchmark::State& state) {
+  field(state, windlog::wind::FftPlanning::kMeasure, windlog::wind::CoherenceKind::kDavenport,
+        /*new_model=*/true);
+}
+BENCHMARK(BM_CoherentField64x8192NewModel)->Unit(benchmark::kMillisecond);
 
 void BM_FftwOnly64x8192(benchmark::State& state) {
   fftw_only(state, FFTW_MEASURE);

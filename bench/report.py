@@ -146,6 +146,7 @@ def field(run_dir, table, res):
     f = gb_median(doc, "BM_Field64x8192")
     t = gb_median(doc, "BM_FftwOnly64x8192")
     coh = gb_median(doc, "BM_CoherentField64x8192")
+    coh_new = gb_median(doc, "BM_CoherentField64x8192NewModel")
     py = load(run_dir, "baseline_field.json")
     veers = load(run_dir, "baseline_veers.json")
     out = {}
@@ -187,8 +188,16 @@ def field(run_dir, table, res):
               ms(coh["real_s"]) + " wall")
     table.add("field", "coherent / independent-point field", ms(coh["cpu_s"]), ms(f["cpu_s"]),
               "<= 2.5x", f"{rc:.2f}x {status(rc <= 2.5)}")
+    if coh_new:
+        out.update({"coherent_new_model_cpu_s": coh_new["cpu_s"]})
+        table.add("field", "  the same, a new model every field (tables rebuilt)",
+                  ms(coh_new["cpu_s"]) + " cpu", ms(coh_new["real_s"]) + " wall")
     if veers:
-        v = veers["cpu_s_per_field"] / coh["cpu_s"]
+        # Like with like: Veers refactors its matrices every field, so it is compared with our
+        # field that rebuilds its eigenvalue tables every field; with both cached, the factors
+        # against the tables, in the row below (no target: that is the transforms alone).
+        ours = coh_new or coh
+        v = veers["cpu_s_per_field"] / ours["cpu_s"]
         out.update({"veers_cpu_s": veers["cpu_s_per_field"],
                     "veers_wall_s": veers["wall_s_per_field"],
                     "veers_factor_cpu_s": veers.get("factor_cpu_s_per_field"),
@@ -196,8 +205,9 @@ def field(run_dir, table, res):
                     "veers_u_coherence_sample": veers.get("u_coherence_sample"),
                     "veers_u_coherence_model": veers.get("u_coherence_model"),
                     "speedup_vs_veers": v, "target_veers_met": v >= 50})
-        table.add("field", "Veers (numpy, Cholesky per bin) / coherent", ms(coh["cpu_s"]),
-                  ms(veers["cpu_s_per_field"]) + " numpy", ">= 50x", f"{v:.1f}x {status(v >= 50)}")
+        table.add("field", "Veers (numpy, Cholesky per bin) / coherent, both per field",
+                  ms(ours["cpu_s"]), ms(veers["cpu_s_per_field"]) + " numpy", ">= 50x",
+                  f"{v:.1f}x {status(v >= 50)}")
         if veers.get("u_coherence_sample") is not None:
             band = veers.get("coherence_band_hz", ["?", "?"])
             table.add("field", f"Veers u coherence, 0.5 m, {band[0]}-{band[1]} Hz",
@@ -205,11 +215,9 @@ def field(run_dir, table, res):
                       f"{veers['u_coherence_model']:.3f} model")
         cached = veers.get("cached_factor_cpu_s_per_field")
         if cached:
-            # No target: the method's cost is its factorisations; this row shows how much of
-            # the speed-up is caching (ours caches its eigenvalue tables) and how much method.
             out.update({"veers_cached_factor_cpu_s": cached,
                         "speedup_vs_veers_cached_factor": cached / coh["cpu_s"]})
-            table.add("field", "Veers, factors cached / coherent", ms(coh["cpu_s"]),
+            table.add("field", "Veers, factors cached / coherent, tables cached", ms(coh["cpu_s"]),
                       ms(cached) + " numpy", "", f"{cached / coh['cpu_s']:.1f}x")
     res["field"] = out
 

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
+#include <numbers>
 #include <string>
+
+#include <vector>
 
 #include "wind/fftw.hpp"
 
@@ -124,6 +128,24 @@ double coherence(const CoherenceModel& model, int component, double separation_m
   return 0.0;
 }
 
+double coherence_decay_per_spacing(const CoherenceModel& model, int component, double spacing_m,
+                                   double freq_hz, double mean_speed_ms, double height_m) {
+  switch (model.kind) {
+    case CoherenceKind::kNone:
+      return std::numeric_limits<double>::infinity();
+    case CoherenceKind::kDavenport: {
+      const double c = component == 0 ? model.decay_u : model.decay_v;
+      return c * std::fabs(freq_hz) * spacing_m / mean_speed_ms;
+    }
+    case CoherenceKind::kIec: {
+      const double a = freq_hz * spacing_m / mean_speed_ms;
+      const double b = kIecScaleTerm * spacing_m / iec_coherence_scale_m(height_m);
+      return kIecDecay * std::sqrt(a * a + b * b);
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
 double neighbour_coherence(const CoherenceModel& model, double spacing_m, double lowest_hz,
                            double mean_speed_ms, double height_m) {
   return coherence(model, 0, spacing_m, lowest_hz, mean_speed_ms, height_m);
@@ -137,6 +159,8 @@ std::size_t embedding_size(std::size_t points, LateralDomain domain) {
 }
 
 struct CirculantEmbedding::Impl {
+  std::vector<double> sin2_half;  // 4 sin^2(pi q / P): 1 - 2 rho cos theta + rho^2 - (1-rho)^2
+  std::vector<double> cos_half;   // cos(pi q / P), for odd P
   FftwBuffer<double> row;
   FftwBuffer<std::complex<double>> spectrum;
   FftwPlan<double> plan;
@@ -144,6 +168,13 @@ struct CirculantEmbedding::Impl {
 
 CirculantEmbedding::CirculantEmbedding(std::size_t torus_points)
     : torus_(torus_points), impl_(std::make_unique<Impl>()) {
+  impl_->sin2_half.resize(torus_);
+  impl_->cos_half.resize(torus_);
+  for (std::size_t q = 0; q < torus_; ++q) {
+    const double h = std::numbers::pi * static_cast<double>(q) / static_cast<double>(torus_);
+    impl_->sin2_half[q] = 4.0 * std::sin(h) * std::sin(h);
+    impl_->cos_half[q] = std::cos(h);
+  }
   impl_->row = FftwBuffer<double>(torus_);
   impl_->spectrum = FftwBuffer<std::complex<double>>(torus_ / 2 + 1);
   impl_->plan =
@@ -175,6 +206,46 @@ void CirculantEmbedding::eigenvalues(std::span<const double> row, std::span<doub
       lambda = 0.0;
     }
     out[q] = lambda;
+  }
+}
+
+void CirculantEmbedding::exponential_eigenvalues(double a, std::span<double> out,
+                                                 EmbeddingStats& stats) const {
+  ++stats.rows;
+  const std::size_t p = torus_;
+  if (!(a < std::numeric_limits<double>::infinity())) {
+    std::fill(out.begin(), out.end(), 1.0);  // rho = 0: the identity
+    return;
+  }
+  if (a == 0.0) {  // coh = 1 at every distance (Davenport at n = 0): all in q = 0
+    std::fill(out.begin(), out.end(), 0.0);
+    if (!out.empty()) out[0] = static_cast<double>(p);
+    return;
+  }
+  const double rho = std::exp(-a);
+  const double one_minus = -std::expm1(-a);  // 1 - rho
+  const double one_minus_sq = one_minus * one_minus;
+  if (p % 2 == 0) {
+    const double k = static_cast<double>(p / 2);
+    const double below = -std::expm1(-a * k);    // 1 - rho^K
+    const double above = 2.0 - below;            // 1 + rho^K
+    const double num = one_minus * (1.0 + rho);  // 1 - rho^2
+    for (std::size_t q = 0; q < out.size(); ++q) {
+      const double d = one_minus_sq + rho * impl_->sin2_half[q];
+      out[q] = num * (q % 2 == 0 ? below : above) / d;
+    }
+  } else {
+    const double k1 = static_cast<double>((p + 1) / 2);
+    const double rho_k1 = std::exp(-a * k1);
+    // q = 0: 1 + rho - 2 rho^(K+1) = (1 - rho^(K+1)) + rho (1 - rho^K), free of cancellation.
+    const double bracket0 = -std::expm1(-a * k1) - rho * std::expm1(-a * (k1 - 1.0));
+    for (std::size_t q = 0; q < out.size(); ++q) {
+      const double d = one_minus_sq + rho * impl_->sin2_half[q];
+      const double sign = q % 2 == 0 ? 1.0 : -1.0;
+      const double bracket =
+          q == 0 ? bracket0 : 1.0 + rho - 2.0 * sign * rho_k1 * impl_->cos_half[q];
+      out[q] = one_minus * bracket / d;
+    }
   }
 }
 

@@ -71,6 +71,11 @@ double coherence(const CoherenceModel& model, int component, double separation_m
 // coherence at the lowest frequency a field carries is smaller is too coarse for coherence to
 // show at any frequency, and the daemon and windlog synth warn.
 inline constexpr double kNegligibleCoherence = 0.05;
+// Both models are exp(-a d / spacing) at a given frequency: a, the decay per spacing, of one
+// component (infinity for kNone, whose row is 1, 0, 0, ...). coherence() is exp(-a d/spacing).
+double coherence_decay_per_spacing(const CoherenceModel& model, int component, double spacing_m,
+                                   double freq_hz, double mean_speed_ms, double height_m);
+
 // coh(spacing, lowest_hz) of the u component: the largest neighbour coherence a field whose
 // lowest frequency is lowest_hz can have (both models decrease with n).
 double neighbour_coherence(const CoherenceModel& model, double spacing_m, double lowest_hz,
@@ -103,6 +108,15 @@ class CirculantEmbedding {
   // row.size() must be torus_points()/2 + 1, eigenvalues.size() torus_points().
   void eigenvalues(std::span<const double> row, std::span<double> eigenvalues,
                    EmbeddingStats& stats);
+  // The same for the exponential row coh(d_j) = exp(-a j), in closed form: with rho = e^-a,
+  // theta_q = 2 pi q / P and D = 1 - 2 rho cos theta_q + rho^2,
+  //   P even: lambda_q = (1 - rho^2) (1 - (-1)^q rho^(P/2)) / D,
+  //   P odd:  lambda_q = (1 - rho) (1 + rho - 2 (-1)^q rho^((P+1)/2) cos(pi q / P)) / D,
+  // evaluated with expm1 so that it stays exact as rho -> 1 (lambda_0 -> P). Every factor is
+  // >= 0, which is the non-negativity of these embeddings; O(P) and no FFT. a >= 0, or infinity
+  // (independent points: lambda = 1). Writes q = 0 .. out.size() - 1 (<= P).
+  void exponential_eigenvalues(double a, std::span<double> eigenvalues,
+                               EmbeddingStats& stats) const;
 
  private:
   struct Impl;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -59,6 +60,17 @@ TEST(Coherence, ModelsAreTheirFormulas) {
       std::exp(-12.0 * std::sqrt(std::pow(n * d / U, 2) + std::pow(0.12 * d / lc, 2))));
   CoherenceModel none{};
   EXPECT_EQ(coherence(none, 0, d, n, U, z), 0.0);
+  // Both are exponential in d: coh(j spacing) = exp(-a j), the row the embedding's closed
+  // form assumes.
+  for (const auto& m : {dav, iec}) {
+    for (int c = 0; c < 2; ++c) {
+      const double a = coherence_decay_per_spacing(m, c, d, n, U, z);
+      for (int j = 0; j < 20; ++j)
+        EXPECT_NEAR(coherence(m, c, j * d, n, U, z), std::exp(-a * j), 1e-14) << j;
+    }
+  }
+  EXPECT_EQ(coherence_decay_per_spacing(none, 0, d, n, U, z),
+            std::numeric_limits<double>::infinity());
   for (const auto& m : {dav, iec, none}) {
     EXPECT_EQ(coherence(m, 0, 0.0, n, U, z), 1.0);
     EXPECT_EQ(coherence(m, 0, -d, n, U, z), coherence(m, 0, d, n, U, z));  // symmetric
@@ -110,6 +122,32 @@ TEST(CirculantEmbedding, EigenvaluesAreTheRowsSpectrumAndNonNegativeForTheModels
       }
       EXPECT_EQ(stats.clipped, 0u) << "M " << m;
       EXPECT_EQ(stats.rows, 3u * 6u * 3u);
+    }
+  }
+}
+
+// The closed form for exponential rows is the FFT of the row, for even and odd tori, from
+// independent points (a = infinity) to full coherence (a = 0), where it stays accurate as
+// rho -> 1 (no 0/0, lambda_0 -> P).
+TEST(CirculantEmbedding, TheClosedFormOfExponentialRowsIsTheirSpectrum) {
+  for (std::size_t p : {1u, 2u, 3u, 5u, 16u, 27u, 128u, 243u}) {
+    CirculantEmbedding e(p);
+    std::vector<double> row(p / 2 + 1), fft(p), closed(p);
+    EmbeddingStats stats;
+    for (double a :
+         {0.0, 1e-9, 1e-4, 0.01, 0.3, 2.0, 50.0, std::numeric_limits<double>::infinity()}) {
+      for (std::size_t j = 0; j < row.size(); ++j)
+        row[j] = j == 0 ? 1.0 : std::exp(-a * static_cast<double>(j));
+      e.eigenvalues(row, fft, stats);
+      e.exponential_eigenvalues(a, closed, stats);
+      double sum = 0;
+      for (std::size_t q = 0; q < p; ++q) {
+        EXPECT_NEAR(closed[q], fft[q], 1e-9 * static_cast<double>(p))
+            << "P " << p << " a " << a << " q " << q;
+        EXPECT_GE(closed[q], 0.0);
+        sum += closed[q];
+      }
+      EXPECT_NEAR(sum / static_cast<double>(p), 1.0, 1e-9) << "P " << p << " a " << a;  // r_0
     }
   }
 }

@@ -40,7 +40,7 @@ struct CoherentFieldPath::Impl {
   FftwPlan<float> lateral, time;
   int series_alignment = 0;
   CirculantEmbedding embedding;
-  std::vector<double> row, lambda;
+  std::vector<double> lambda;
   Table table[2];
 
   Impl(std::size_t m, std::size_t n, LateralDomain d)
@@ -66,7 +66,6 @@ CoherentFieldPath::CoherentFieldPath(std::size_t points, std::size_t samples, La
                                          FFTW_BACKWARD, flags);
   s.time = FftwPlan<float>::c2r(samples, s.rows.data(), s.series.data(), flags);
   s.series_alignment = FftwPlan<float>::alignment_of(s.series.data());
-  s.row.assign(s.torus / 2 + 1, 0.0);
   s.lambda.assign(s.torus, 0.0);
 }
 
@@ -107,15 +106,18 @@ void CoherentFieldPath::prepare(int component, std::span<const double> amp,
   t.scale.resize(s.half * s.torus);
   const double df = 1.0 / (static_cast<double>(s.samples) * dt_s);
   const double inv_torus = 1.0 / static_cast<double>(s.torus);
+  const std::size_t distinct = s.torus / 2 + 1;  // lambda_q = lambda_{P-q}
   for (std::size_t k = 1; k <= s.half; ++k) {
     const double n_hz = df * static_cast<double>(k);
-    for (std::size_t j = 0; j < s.row.size(); ++j)
-      s.row[j] = coherence(model, component, static_cast<double>(j) * spacing_m, n_hz,
-                           mean_speed_ms, height_m);
-    s.embedding.eigenvalues(s.row, s.lambda, t.stats);
+    const double a =
+        coherence_decay_per_spacing(model, component, spacing_m, n_hz, mean_speed_ms, height_m);
+    s.embedding.exponential_eigenvalues(a, std::span(s.lambda).first(distinct), t.stats);
     float* dst = t.scale.data() + (k - 1) * s.torus;
-    for (std::size_t q = 0; q < s.torus; ++q)
-      dst[q] = static_cast<float>(amp[k] * std::sqrt(s.lambda[q] * inv_torus));
+    for (std::size_t q = 0; q < distinct; ++q) {
+      const auto v = static_cast<float>(amp[k] * std::sqrt(s.lambda[q] * inv_torus));
+      dst[q] = v;
+      dst[(s.torus - q) % s.torus] = v;
+    }
   }
   t.valid = true;
 }

@@ -106,15 +106,14 @@ void FilterDesigner::design(const SpectrumModel& model, int component, double u_
   // The embedding's eigenvalues at every design frequency, for the distinct wavenumbers.
   std::vector<float> lambda;
   if (torus != 0) {
-    CirculantEmbedding embedding(torus);
-    std::vector<double> row(torus / 2 + 1), eig(torus);
+    const CirculantEmbedding embedding(torus);
+    std::vector<double> eig(filters);
     lambda.resize(bins_n * filters);
     for (std::size_t k = 0; k < bins_n; ++k) {
       const double nk = df * static_cast<double>(k);
-      for (std::size_t j = 0; j < row.size(); ++j)
-        row[j] = coherence(d.coherence, component, static_cast<double>(j) * d.spacing_m, nk,
-                           u_mean_ms, model.height_m);
-      embedding.eigenvalues(row, eig, impl_->stats);
+      const double a = coherence_decay_per_spacing(d.coherence, component, d.spacing_m, nk,
+                                                   u_mean_ms, model.height_m);
+      embedding.exponential_eigenvalues(a, eig, impl_->stats);
       for (std::size_t q = 0; q < filters; ++q)
         lambda[k * filters + q] = static_cast<float>(eig[q] / static_cast<double>(torus));
     }
