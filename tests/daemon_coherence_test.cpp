@@ -15,6 +15,7 @@
 #include "daemon/config.hpp"
 #include "daemon/live_model.hpp"
 #include "protocol/field_frame.hpp"
+#include "tests/column_series.hpp"
 #include "tests/harness.hpp"
 #include "wind/coherence.hpp"
 #include "wind/coherence_test_support.hpp"
@@ -35,42 +36,6 @@ constexpr std::size_t kSeparations[] = {1, 2, 4, 8};
 
 using Lines = std::vector<std::vector<double>>;
 
-// 1024 steps of u and v from the daemon's frames (rows = points), gaps filled linearly.
-void stream_lines(WsClient& c, Lines& u, Lines& v) {
-  u.assign(kPoints, std::vector<double>(kSamples, std::numeric_limits<double>::quiet_NaN()));
-  v = u;
-  std::optional<std::uint64_t> seq0;
-  std::size_t received = 0;
-  const auto deadline = std::chrono::steady_clock::now() + 30s;
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto m = c.read(2s);
-    ASSERT_TRUE(m) << "stream stalled";
-    if (m->text) continue;
-    auto f = protocol::decode_field_frame(std::as_bytes(std::span(m->data.data(), m->data.size())));
-    ASSERT_TRUE(f);
-    if (!seq0) seq0 = f->header.seq;
-    const std::uint64_t k = f->header.seq - *seq0;
-    if (k >= kSamples) break;
-    for (std::size_t p = 0; p < kPoints; ++p) {
-      u[p][k] = static_cast<double>(f->u[p]);
-      v[p][k] = static_cast<double>(f->v[p]);
-    }
-    ++received;
-  }
-  ASSERT_GE(static_cast<double>(received), kSamples * (1 - kMaxGapFraction)) << "too many gaps";
-  for (Lines* lines : {&u, &v}) {
-    for (auto& s : *lines) {
-      for (std::size_t k = 0; k < kSamples; ++k) {
-        if (!std::isnan(s[k])) continue;
-        std::size_t a = k, b = k;
-        while (a > 0 && std::isnan(s[a])) --a;
-        while (b + 1 < kSamples && std::isnan(s[b])) ++b;
-        s[k] = std::isnan(s[a]) ? s[b] : std::isnan(s[b]) ? s[a] : 0.5 * (s[a] + s[b]);
-      }
-    }
-  }
-}
-
 TEST(DaemonCoherence, StreamedFramesAreCoherentAcrossTheWindAsTheModelSays) {
   TempDir tmp;
   Station st;
@@ -88,9 +53,13 @@ TEST(DaemonCoherence, StreamedFramesAreCoherentAcrossTheWindAsTheModelSays) {
   ASSERT_TRUE(c.send(R"({"type":"subscribe","grid":{"nx":1,"ny":64,"dx_m":1,"dy_m":0.5},)"
                      R"("rate_hz":60,"height_m":3,"components":["u","v"]})"));
   ASSERT_TRUE(c.read_json("subscribed", 3s));
-  Lines u, v;
-  stream_lines(c, u, v);
-  if (HasFatalFailure()) return;
+  ColumnSeries streamed;
+  ASSERT_NO_FATAL_FAILURE(read_column_series(c, kPoints, kSamples, streamed));
+  ASSERT_GE(static_cast<double>(streamed.received), kSamples * (1 - kMaxGapFraction))
+      << "too many gaps";
+  const Lines& u = streamed.u;
+  const Lines& v = streamed.v;
+  ASSERT_EQ(v.size(), kPoints);
 
   daemon::Config config;
   config.site.height_m = 3;

@@ -14,6 +14,7 @@
 #include "daemon/config.hpp"
 #include "daemon/live_model.hpp"
 #include "protocol/field_frame.hpp"
+#include "tests/column_series.hpp"
 #include "tests/harness.hpp"
 #include "wind/lowband.hpp"
 #include "wind/psd.hpp"
@@ -43,38 +44,12 @@ TEST(DaemonPsd, StreamedTurbulenceMatchesTheModelPerOctave) {
                      R"("rate_hz":60,"height_m":3,"components":["u"]})"));
   ASSERT_TRUE(c.read_json("subscribed", 3s));
 
-  // series[p][k]: point p at sequence k (relative to the first frame).
-  std::vector<std::vector<double>> series(
-      kPoints, std::vector<double>(kSamples, std::numeric_limits<double>::quiet_NaN()));
-  std::optional<std::uint64_t> seq0;
-  std::size_t received = 0;
-  const auto deadline = std::chrono::steady_clock::now() + 30s;
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto m = c.read(2s);
-    ASSERT_TRUE(m) << "stream stalled";
-    if (m->text) continue;
-    auto f = protocol::decode_field_frame(std::as_bytes(std::span(m->data.data(), m->data.size())));
-    ASSERT_TRUE(f);
-    EXPECT_TRUE(f->header.flags & protocol::kFlagDefaultModel);
-    if (!seq0) seq0 = f->header.seq;
-    const std::uint64_t k = f->header.seq - *seq0;
-    if (k >= kSamples) break;
-    for (int p = 0; p < kPoints; ++p) {
-      series[p][k] = static_cast<double>(f->u[static_cast<std::size_t>(p)]);
-    }
-    ++received;
-  }
-  ASSERT_GE(static_cast<double>(received), kSamples * (1 - kMaxGapFraction)) << "too many gaps";
-  // Fill skipped ticks linearly (rare; bounded above).
-  for (auto& s : series) {
-    for (std::size_t k = 0; k < kSamples; ++k) {
-      if (!std::isnan(s[k])) continue;
-      std::size_t a = k, b = k;
-      while (a > 0 && std::isnan(s[a])) --a;
-      while (b + 1 < kSamples && std::isnan(s[b])) ++b;
-      s[k] = std::isnan(s[a]) ? s[b] : std::isnan(s[b]) ? s[a] : 0.5 * (s[a] + s[b]);
-    }
-  }
+  ColumnSeries streamed;
+  ASSERT_NO_FATAL_FAILURE(read_column_series(c, kPoints, kSamples, streamed));
+  EXPECT_TRUE(streamed.default_model);
+  ASSERT_GE(static_cast<double>(streamed.received), kSamples * (1 - kMaxGapFraction))
+      << "too many gaps";
+  const auto& series = streamed.u;
 
   wind::Periodogram periodogram(kSamples, /*hann=*/true);
   const double dt_s = 1.0 / kRateHz;

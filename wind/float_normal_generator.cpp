@@ -58,7 +58,7 @@ using detail::U64x8;
 constexpr std::size_t kLanes = FloatNormalGenerator::kLanes;
 constexpr std::size_t kBlock = FloatNormalGenerator::kBlock;
 constexpr std::size_t kWordsPerBlock = kBlock / 2;
-constexpr std::size_t kPerVector = 16;  // values per 512-bit step (8 words)
+constexpr std::size_t kPerVector = 16;  // values per lane step (8 words)
 
 // One block's raw 32-bit draws: value 2m is the low half of word m, 2m + 1 its high half, word m
 // coming from lane m % 8.
@@ -146,6 +146,71 @@ void fast_block_avx512(std::uint64_t* state, const FloatTables& t, const float* 
   else
     fast_block_avx512_impl<false>(state, t, scale, bits, out, reject);
 }
+
+// The same computation with AVX2 (no FMA: there is nothing to fuse, and the float ops stay the
+// portable version's single IEEE subtract, multiply, multiply by the scale and compare). One
+// lane step gives 16 values as two vectors of 8 (lanes 0-3, then 4-7). The (x, r) pairs are
+// fetched by scalar 64-bit loads rather than gathers: on Zen 3 that measured 0.70 ns per value
+// against 0.89 with four-element _mm256_i32gather_epi64 (and Intel's microcode mitigation of
+// Gather Data Sampling slows gathers further). Each index word gives two indices in a general
+// register, pair vectors lo and hi hold the pairs of values 0, 1, 4, 5 and 2, 3, 6, 7, and one
+// in-lane shuffle per table then puts x, and r, in value order.
+template <bool Scaled>
+__attribute__((target("avx2"))) void fast_block_avx2_impl(
+    std::uint64_t* __restrict state, const FloatTables& t, const float* __restrict scale,
+    std::uint32_t* __restrict bits, float* __restrict out, std::uint16_t* __restrict reject) {
+  detail::XoshiroLanesAvx2 lanes;
+  lanes.load(state);
+  const __m256i index_mask = _mm256_set1_epi32(kLayers - 1);
+  const __m256i exponent = _mm256_set1_epi32(static_cast<int>(kUniformBase));
+  const __m256 three = _mm256_set1_ps(3.0f);
+  const __m256i abs_mask = _mm256_set1_epi32(0x7fffffff);
+  const auto* pairs = reinterpret_cast<const long long*>(t.pair.data());
+  for (std::size_t j = 0; j < kBlock; j += kPerVector) {
+    __m256i result[2];
+    lanes.next(result);
+    unsigned mask = 0;
+    for (std::size_t h = 0; h < 2; ++h) {
+      const std::size_t k = j + 8 * h;  // this vector's first value
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(bits + k), result[h]);
+      // 64-bit element m of the index vector: the indices of values 2m (low half), 2m + 1.
+      const __m256i index = _mm256_and_si256(result[h], index_mask);
+      const __m128i index_lo = _mm256_castsi256_si128(index);
+      const __m128i index_hi = _mm256_extracti128_si256(index, 1);
+      const auto pair_of = [pairs](long long indices) {
+        const auto q = static_cast<std::uint64_t>(indices);
+        return _mm_set_epi64x(pairs[q >> 32], pairs[static_cast<std::uint32_t>(q)]);
+      };
+      const __m256 lo = _mm256_castsi256_ps(_mm256_set_m128i(pair_of(_mm_cvtsi128_si64(index_hi)),
+                                                             pair_of(_mm_cvtsi128_si64(index_lo))));
+      const __m256 hi = _mm256_castsi256_ps(_mm256_set_m128i(
+          pair_of(_mm_extract_epi64(index_hi, 1)), pair_of(_mm_extract_epi64(index_lo, 1))));
+      const __m256 x = _mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0));
+      const __m256 r = _mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1));
+      const __m256 u = _mm256_sub_ps(
+          _mm256_castsi256_ps(_mm256_or_si256(
+              exponent,
+              _mm256_slli_epi32(_mm256_srli_epi32(result[h], kIndexBits), kUniformShift))),
+          three);
+      __m256 v = _mm256_mul_ps(u, x);
+      if constexpr (Scaled) v = _mm256_mul_ps(v, _mm256_loadu_ps(scale + k));
+      _mm256_storeu_ps(out + k, v);
+      const __m256 abs_u = _mm256_and_ps(u, _mm256_castsi256_ps(abs_mask));
+      mask |= static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(abs_u, r, _CMP_NLT_UQ)))
+              << (8 * h);
+    }
+    reject[j / kPerVector] = static_cast<std::uint16_t>(mask);
+  }
+  lanes.store(state);
+}
+
+void fast_block_avx2(std::uint64_t* state, const FloatTables& t, const float* scale,
+                     std::uint32_t* bits, float* out, std::uint16_t* reject) {
+  if (scale != nullptr)
+    fast_block_avx2_impl<true>(state, t, scale, bits, out, reject);
+  else
+    fast_block_avx2_impl<false>(state, t, scale, bits, out, reject);
+}
 #endif
 
 using FastBlock = void (*)(std::uint64_t*, const FloatTables&, const float*, std::uint32_t*, float*,
@@ -155,7 +220,8 @@ using FastBlock = void (*)(std::uint64_t*, const FloatTables&, const float*, std
 
 void FloatNormalGenerator::generate_block(float* dst, const float* scale) {
   const FastBlock fast_block = detail::pick_fast_block<FastBlock>(
-      portable_, fast_block_generic, WINDLOG_AVX512_KERNEL(fast_block_avx512));
+      path_, fast_block_generic, WINDLOG_AVX2_KERNEL(fast_block_avx2),
+      WINDLOG_AVX512_KERNEL(fast_block_avx512));
   const FloatTables& t = tables();
   alignas(64) std::uint32_t bits[kBlock];
   alignas(64) std::uint16_t reject[kBlock / kPerVector];

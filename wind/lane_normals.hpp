@@ -11,8 +11,13 @@
 
 namespace windlog::wind {
 
-// kPortable forces the generic code path (tests compare it bit for bit with kAuto).
-enum class NormalPath { kAuto, kPortable };
+// Which fast-path kernel a generator runs; every kernel gives the same bits, so this changes
+// speed only. kAuto takes the widest the build compiled and the CPU runs (AVX-512F, then AVX2,
+// then the portable code); the others force one, for tests that compare them bit for bit. A
+// forced kernel that the build, the CPU or the generator lacks (NormalGenerator has no AVX2
+// kernel) falls back to the portable one: a test first asks detail::cpu_has_avx2() or
+// detail::cpu_has_avx512f() (wind/simd.hpp), and skips.
+enum class NormalPath { kAuto, kPortable, kAvx2, kAvx512 };
 
 namespace detail {
 
@@ -40,7 +45,9 @@ class LaneNormals {
   // The lanes take successive splitmix64 outputs of `seed` (lane by lane, four words each); the
   // slow path's Rng starts from the seed with a fixed salt, so its stream is not the lanes'.
   LaneNormals(std::uint64_t seed, Path path)
-      : portable_(path == Path::kPortable), slow_(seed ^ kSlowPathSalt) {
+      : path_(path),
+        portable_(path == Path::kPortable || path == Path::kAvx2),
+        slow_(seed ^ kSlowPathSalt) {
     std::uint64_t sm = seed;
     for (std::size_t l = 0; l < kLanes; ++l)
       for (std::size_t w = 0; w < 4; ++w) state_[w * kLanes + l] = splitmix64(sm);
@@ -51,6 +58,9 @@ class LaneNormals {
   alignas(64) std::uint64_t state_[4 * kLanes];  // word w of lane l at [w * kLanes + l]
   alignas(64) Value buffer_[kBlock];
   std::size_t pos_ = kBlock;  // next unread value in buffer_
+  Path path_ = Path::kAuto;   // for detail::pick_fast_block's choice among three kernels
+  // Whether path_ rules out the AVX-512 kernel: the choice of a generator with no AVX2 kernel
+  // (NormalGenerator), for pick_fast_block's two-kernel overload.
   bool portable_ = false;
   Rng slow_;  // extra uniforms of the slow path
 };

@@ -88,6 +88,42 @@ __attribute__((target("avx512f"))) void fast_block_avx512(std::uint64_t* __restr
   x.store(state);
 }
 #pragma GCC diagnostic pop
+
+__attribute__((target("avx2"))) void fast_block_avx2(std::uint64_t* __restrict state,
+                                                     const double* __restrict layer_x,
+                                                     const double* __restrict layer_r,
+                                                     std::uint64_t* __restrict bits,
+                                                     double* __restrict out,
+                                                     std::uint8_t* __restrict reject) {
+  constexpr std::size_t lanes = NormalGenerator::kLanes;
+  detail::XoshiroLanesAvx2 x;
+  x.load(state);
+  const __m256i exponent = _mm256_set1_epi64x(0x4000000000000000LL);
+  const __m256d three = _mm256_set1_pd(3.0);
+  const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  for (std::size_t j = 0; j < NormalGenerator::kBlock; j += lanes) {
+    __m256i result[2];
+    x.next(result);
+    unsigned mask = 0;
+    for (std::size_t h = 0; h < 2; ++h) {
+      const std::size_t k = j + 4 * h;
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(bits + k), result[h]);
+      const std::uint64_t* b = bits + k;
+      const std::size_t i0 = b[0] & (kLayers - 1), i1 = b[1] & (kLayers - 1),
+                        i2 = b[2] & (kLayers - 1), i3 = b[3] & (kLayers - 1);
+      const __m256d layer = _mm256_set_pd(layer_x[i3], layer_x[i2], layer_x[i1], layer_x[i0]);
+      const __m256d r = _mm256_set_pd(layer_r[i3], layer_r[i2], layer_r[i1], layer_r[i0]);
+      const __m256d u = _mm256_sub_pd(
+          _mm256_castsi256_pd(_mm256_or_si256(exponent, _mm256_srli_epi64(result[h], 12))), three);
+      _mm256_storeu_pd(out + k, _mm256_mul_pd(u, layer));
+      const __m256d abs_u = _mm256_and_pd(u, abs_mask);
+      mask |= static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(abs_u, r, _CMP_NLT_UQ)))
+              << (4 * h);
+    }
+    reject[j / lanes] = static_cast<std::uint8_t>(mask);
+  }
+  x.store(state);
+}
 #endif
 
 // x[2k] and x[2k+1] times scale[k]: single IEEE multiplications, so every clone agrees.
@@ -106,7 +142,8 @@ using FastBlock = void (*)(std::uint64_t*, const double*, const double*, std::ui
 
 void NormalGenerator::generate_block(double* dst) {
   const FastBlock fast_block = detail::pick_fast_block<FastBlock>(
-      portable_, fast_block_generic, WINDLOG_AVX512_KERNEL(fast_block_avx512));
+      path_, fast_block_generic, WINDLOG_AVX2_KERNEL(fast_block_avx2),
+      WINDLOG_AVX512_KERNEL(fast_block_avx512));
   const ZigguratTables& t = detail::double_ziggurat_tables();
   alignas(64) std::uint64_t bits[kBlock];
   alignas(64) std::uint8_t reject[kBlock / kLanes];

@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <span>
 #include <vector>
 
 #include "wind/float_normal_generator.hpp"
 #include "wind/normal_generator.hpp"
+#include "wind/simd.hpp"
+#include "wind/xoshiro_lanes.hpp"
 
 namespace windlog::wind {
 namespace {
@@ -100,11 +104,15 @@ TEST(NormalGenerator, BulkNormalsAreStandardNormal) {
 }
 
 TEST(NormalGenerator, SimdPathIsBitIdenticalToPortablePath) {
-  NormalGenerator fast(5), portable(5, NormalGenerator::Path::kPortable);
-  std::vector<double> a(100000), b(100000);
-  fast.fill(a);
-  portable.fill(b);
-  EXPECT_EQ(a, b);
+  // kAvx2 is the portable kernel here (NormalGenerator has none for AVX2); kAvx512 is it too on
+  // a CPU without AVX-512F.
+  for (auto path : {NormalPath::kAuto, NormalPath::kAvx2, NormalPath::kAvx512}) {
+    NormalGenerator fast(5, path), portable(5, NormalGenerator::Path::kPortable);
+    std::vector<double> a(100000), b(100000);
+    fast.fill(a);
+    portable.fill(b);
+    EXPECT_EQ(a, b) << "path " << static_cast<int>(path);
+  }
 }
 
 TEST(NormalGenerator, OutputDoesNotDependOnHowFillIsChunked) {
@@ -163,6 +171,130 @@ TEST(NormalGenerator, ScaledPairFillEqualsFillThenScale) {
   EXPECT_EQ(a, b);
 }
 
+// Lane l of the vector lanes must be Rng (wind/rng.hpp) from the same four state words: each
+// lane's state is that of Rng(seed + l) (splitmix64 of the seed, as Rng's constructor fills it).
+void lane_states(std::uint64_t seed, std::uint64_t* state) {
+  for (std::size_t l = 0; l < detail::kXoshiroLanes; ++l) {
+    std::uint64_t sm = seed + l;
+    for (std::size_t w = 0; w < 4; ++w) state[w * detail::kXoshiroLanes + l] = splitmix64(sm);
+  }
+}
+
+constexpr std::size_t kLaneSteps = 1000;
+
+// words[8 * step + l]: lane l's output at that step, from the portable lanes.
+void portable_lane_words(std::uint64_t* state, std::uint64_t* words) {
+  detail::XoshiroLanes x;
+  x.load(state);
+  for (std::size_t step = 0; step < kLaneSteps; ++step) {
+    detail::U64x8 result;
+    x.next(result);
+    std::memcpy(words + detail::kXoshiroLanes * step, &result, sizeof result);
+  }
+  x.store(state);
+}
+
+#if WINDLOG_AVX512_INTRINSICS
+__attribute__((target("avx2"))) void avx2_lane_words(std::uint64_t* state, std::uint64_t* words) {
+  detail::XoshiroLanesAvx2 x;
+  x.load(state);
+  for (std::size_t step = 0; step < kLaneSteps; ++step) {
+    __m256i result[2];
+    x.next(result);
+    for (std::size_t h = 0; h < 2; ++h)
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(words + detail::kXoshiroLanes * step + 4 * h),
+                          result[h]);
+  }
+  x.store(state);
+}
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f"))) void avx512_lane_words(std::uint64_t* state,
+                                                          std::uint64_t* words) {
+  detail::XoshiroLanesAvx512 x;
+  x.load(state);
+  for (std::size_t step = 0; step < kLaneSteps; ++step)
+    _mm512_storeu_si512(words + detail::kXoshiroLanes * step, x.next());
+  x.store(state);
+}
+#pragma GCC diagnostic pop
+#endif
+
+using LaneWords = void (*)(std::uint64_t*, std::uint64_t*);
+
+// `lanes` gives Rng's words in every lane, and leaves the state where the portable lanes do.
+void expect_lanes_match_rng(LaneWords lanes) {
+  constexpr std::size_t kStateWords = 4 * detail::kXoshiroLanes;
+  for (std::uint64_t seed : {0ULL, 42ULL, 0xfedcba9876543210ULL}) {
+    std::uint64_t state[kStateWords], portable_state[kStateWords];
+    lane_states(seed, state);
+    lane_states(seed, portable_state);
+    std::vector<std::uint64_t> words(detail::kXoshiroLanes * kLaneSteps);
+    std::vector<std::uint64_t> portable_words(words.size());
+    lanes(state, words.data());
+    portable_lane_words(portable_state, portable_words.data());
+    EXPECT_EQ(words, portable_words) << "seed " << seed;
+    EXPECT_TRUE(std::equal(state, state + kStateWords, portable_state)) << "seed " << seed;
+    for (std::size_t l = 0; l < detail::kXoshiroLanes; ++l) {
+      Rng reference(seed + l);
+      for (std::size_t step = 0; step < kLaneSteps; ++step)
+        ASSERT_EQ(words[detail::kXoshiroLanes * step + l], reference.next_u64())
+            << "seed " << seed << ", lane " << l << ", step " << step;
+    }
+  }
+}
+
+TEST(XoshiroLanes, PortableLanesAreRngsXoshiro256PlusPlus) {
+  expect_lanes_match_rng(portable_lane_words);
+}
+
+TEST(XoshiroLanes, Avx2LanesGiveThePortableWords) {
+#if WINDLOG_AVX512_INTRINSICS
+  if (!detail::cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+  expect_lanes_match_rng(avx2_lane_words);
+#else
+  GTEST_SKIP() << "the intrinsic paths are not compiled in this build";
+#endif
+}
+
+TEST(XoshiroLanes, Avx512LanesGiveThePortableWords) {
+#if WINDLOG_AVX512_INTRINSICS
+  if (!detail::cpu_has_avx512f()) GTEST_SKIP() << "no AVX-512F on this CPU";
+  expect_lanes_match_rng(avx512_lane_words);
+#else
+  GTEST_SKIP() << "the intrinsic paths are not compiled in this build";
+#endif
+}
+
+int kernel_generic() {
+  return 0;
+}
+int kernel_avx2() {
+  return 2;
+}
+int kernel_avx512() {
+  return 512;
+}
+
+TEST(PickFastBlock, TakesTheForcedOrWidestKernelTheCpuRunsElseThePortableOne) {
+  using Kernel = int (*)();
+  const auto pick = [](NormalPath path, Kernel avx2, Kernel avx512) {
+    return detail::pick_fast_block<Kernel>(path, kernel_generic, avx2, avx512)();
+  };
+  const bool has2 = detail::cpu_has_avx2(), has512 = detail::cpu_has_avx512f();
+  EXPECT_EQ(pick(NormalPath::kPortable, kernel_avx2, kernel_avx512), 0);
+  EXPECT_EQ(pick(NormalPath::kAvx2, kernel_avx2, kernel_avx512), has2 ? 2 : 0);
+  EXPECT_EQ(pick(NormalPath::kAvx512, kernel_avx2, kernel_avx512), has512 ? 512 : 0);
+  EXPECT_EQ(pick(NormalPath::kAuto, kernel_avx2, kernel_avx512), has512 ? 512 : has2 ? 2 : 0);
+  // A kernel the build lacks (null) is never taken.
+  EXPECT_EQ(pick(NormalPath::kAvx2, nullptr, kernel_avx512), 0);
+  EXPECT_EQ(pick(NormalPath::kAvx512, kernel_avx2, nullptr), 0);
+  EXPECT_EQ(pick(NormalPath::kAuto, kernel_avx2, nullptr), has2 ? 2 : 0);
+  EXPECT_EQ(pick(NormalPath::kAuto, nullptr, nullptr), 0);
+}
+
 std::vector<double> to_double(const std::vector<float>& x) {
   return std::vector<double>(x.begin(), x.end());
 }
@@ -179,21 +311,81 @@ TEST(FloatNormalGenerator, BulkNormalsAreStandardNormal) {
   expect_standard_normal(to_double(x));
 }
 
-TEST(FloatNormalGenerator, SimdPathIsBitIdenticalToPortablePath) {
-  std::vector<float> scale(100000);
-  for (std::size_t j = 0; j < scale.size(); ++j) scale[j] = 0.25f + 1e-5f * static_cast<float>(j);
-  for (bool scaled : {false, true}) {
-    FloatNormalGenerator fast(5), portable(5, NormalGenerator::Path::kPortable);
-    std::vector<float> a(100000), b(100000);
-    if (scaled) {
-      fast.fill_scaled(a, scale);
-      portable.fill_scaled(b, scale);
-    } else {
+// Whether this build and CPU run `path`'s FloatNormalGenerator kernel (else it falls back to the
+// portable one, and comparing it with the portable path would prove nothing).
+bool float_path_runs(NormalPath path) {
+  switch (path) {
+    case NormalPath::kAvx2:
+      return detail::cpu_has_avx2();
+    case NormalPath::kAvx512:
+      return detail::cpu_has_avx512f();
+    default:
+      return true;
+  }
+}
+
+// values of `fast` and `portable` (same seed) in fills of the given sizes, scaled when `scale`
+// is not empty (scale[j] applies to the j-th value drawn), then one next() each: equal bits.
+void expect_same_floats(FloatNormalGenerator& fast, FloatNormalGenerator& portable,
+                        std::span<const std::size_t> sizes, std::span<const float> scale) {
+  std::size_t at = 0;
+  for (std::size_t n : sizes) {
+    std::vector<float> a(n), b(n);
+    if (scale.empty()) {
       fast.fill(a);
       portable.fill(b);
+    } else {
+      fast.fill_scaled(a, scale.subspan(at, n));
+      portable.fill_scaled(b, scale.subspan(at, n));
     }
-    EXPECT_EQ(a, b) << "scaled " << scaled;
+    // memcmp, not ==: the same bits (signed zeros included), not merely equal values.
+    ASSERT_EQ(std::memcmp(a.data(), b.data(), n * sizeof(float)), 0)
+        << "fill of " << n << " values from value " << at;
+    at += n;
   }
+  const float x = fast.next(), y = portable.next();
+  EXPECT_EQ(std::memcmp(&x, &y, sizeof x), 0);
+}
+
+// Each vector kernel (and kAuto, whichever it picks) against the portable one: several seeds,
+// unscaled and scaled, over ~1700 blocks each (some ~1000 slow-path values, in every lane),
+// in fills that are whole blocks, odd sizes and block-straddling tails.
+void expect_float_path_matches_portable(NormalPath path) {
+  const std::size_t sizes[] = {256,  1,   3,  255,   257,  100000, 7,
+                               4097, 511, 31, 65536, 2048, 13,     250001};
+  std::size_t total = 0;
+  for (std::size_t n : sizes) total += n;
+  std::vector<float> scale(total);
+  for (std::size_t j = 0; j < total; ++j) scale[j] = 0.25f + 1e-5f * static_cast<float>(j % 100003);
+  scale[0] = 0.0f;
+  scale[1] = -2.5f;
+  for (std::uint64_t seed : {0ULL, 5ULL, 0x9e3779b97f4a7c15ULL, ~0ULL}) {
+    for (bool scaled : {false, true}) {
+      SCOPED_TRACE(testing::Message() << "seed " << seed << (scaled ? ", scaled" : ""));
+      FloatNormalGenerator fast(seed, path), portable(seed, NormalPath::kPortable);
+      expect_same_floats(fast, portable, sizes,
+                         scaled ? std::span<const float>(scale) : std::span<const float>());
+      auto fast_stream = FloatNormalGenerator::for_stream(seed, 3, path);
+      auto portable_stream = FloatNormalGenerator::for_stream(seed, 3, NormalPath::kPortable);
+      const std::size_t few[] = {4096, 77};
+      expect_same_floats(fast_stream, portable_stream, few, {});
+    }
+  }
+}
+
+TEST(FloatNormalGenerator, AutoPathIsBitIdenticalToPortablePath) {
+  expect_float_path_matches_portable(NormalPath::kAuto);
+}
+
+TEST(FloatNormalGenerator, Avx2PathIsBitIdenticalToPortablePath) {
+  if (!float_path_runs(NormalPath::kAvx2)) GTEST_SKIP() << "no AVX2 kernel on this build or CPU";
+  expect_float_path_matches_portable(NormalPath::kAvx2);
+}
+
+TEST(FloatNormalGenerator, Avx512PathIsBitIdenticalToPortablePath) {
+  if (!float_path_runs(NormalPath::kAvx512))
+    GTEST_SKIP() << "no AVX-512 kernel on this build or CPU";
+  expect_float_path_matches_portable(NormalPath::kAvx512);
 }
 
 TEST(FloatNormalGenerator, OutputDoesNotDependOnHowFillIsChunked) {
