@@ -230,10 +230,12 @@ void CirculantEmbedding::exponential_eigenvalues(double a, std::span<double> out
     const double below = -std::expm1(-a * k);    // 1 - rho^K
     const double above = 2.0 - below;            // 1 + rho^K
     const double num = one_minus * (1.0 + rho);  // 1 - rho^2
-    for (std::size_t q = 0; q < out.size(); ++q) {
-      const double d = one_minus_sq + rho * impl_->sin2_half[q];
-      out[q] = num * (q % 2 == 0 ? below : above) / d;
-    }
+    // Even and odd q apart, so that each loop is a plain vectorisable one.
+    const double* sin2 = impl_->sin2_half.data();
+    double* o = out.data();
+    const double even = num * below, odd = num * above;
+    for (std::size_t q = 0; q < out.size(); q += 2) o[q] = even / (one_minus_sq + rho * sin2[q]);
+    for (std::size_t q = 1; q < out.size(); q += 2) o[q] = odd / (one_minus_sq + rho * sin2[q]);
   } else {
     const double k1 = static_cast<double>((p + 1) / 2);
     const double rho_k1 = std::exp(-a * k1);

@@ -35,7 +35,7 @@ struct Table {
 struct CoherentFieldPath::Impl {
   std::size_t points = 0, samples = 0, torus = 0, half = 0, stride = 0;
   LateralDomain domain = LateralDomain::kLine;
-  FftwBuffer<std::complex<float>> chunk, rows;
+  FftwBuffer<std::complex<float>> chunk, lateral_out, rows;
   FftwBuffer<float> series;
   FftwPlan<float> lateral, time;
   int series_alignment = 0;
@@ -59,11 +59,15 @@ CoherentFieldPath::CoherentFieldPath(std::size_t points, std::size_t samples, La
   Impl& s = *impl_;
   const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
   s.chunk = FftwBuffer<std::complex<float>>(kBinsPerChunk * s.torus);
+  s.lateral_out = FftwBuffer<std::complex<float>>(kBinsPerChunk * s.torus);
   s.rows = FftwBuffer<std::complex<float>>(s.points * s.stride);
   s.series = FftwBuffer<float>(samples);
-  if (s.chunk.data() == nullptr || s.rows.data() == nullptr || s.series.data() == nullptr) return;
-  s.lateral = FftwPlan<float>::c2c_batch(s.torus, kBinsPerChunk, s.chunk.data(), s.chunk.data(),
-                                         FFTW_BACKWARD, flags);
+  if (s.chunk.data() == nullptr || s.lateral_out.data() == nullptr || s.rows.data() == nullptr ||
+      s.series.data() == nullptr)
+    return;
+  // Out of place: an in-place batch makes FFTW copy every transform through a buffer.
+  s.lateral = FftwPlan<float>::c2c_batch(s.torus, kBinsPerChunk, s.chunk.data(),
+                                         s.lateral_out.data(), FFTW_BACKWARD, flags);
   s.time = FftwPlan<float>::c2r(samples, s.rows.data(), s.series.data(), flags);
   s.series_alignment = FftwPlan<float>::alignment_of(s.series.data());
   s.lambda.assign(s.torus, 0.0);
@@ -113,11 +117,11 @@ void CoherentFieldPath::prepare(int component, std::span<const double> amp,
         coherence_decay_per_spacing(model, component, spacing_m, n_hz, mean_speed_ms, height_m);
     s.embedding.exponential_eigenvalues(a, std::span(s.lambda).first(distinct), t.stats);
     float* dst = t.scale.data() + (k - 1) * s.torus;
-    for (std::size_t q = 0; q < distinct; ++q) {
-      const auto v = static_cast<float>(amp[k] * std::sqrt(s.lambda[q] * inv_torus));
-      dst[q] = v;
-      dst[(s.torus - q) % s.torus] = v;
-    }
+    const double scale = amp[k] * std::sqrt(inv_torus);
+    // Two plain loops (the scale, then its mirror lambda_{P-q} = lambda_q) so both vectorise.
+    for (std::size_t q = 0; q < distinct; ++q)
+      dst[q] = static_cast<float>(scale * std::sqrt(s.lambda[q]));
+    for (std::size_t q = distinct; q < s.torus; ++q) dst[q] = dst[s.torus - q];
   }
   t.valid = true;
 }
@@ -141,7 +145,7 @@ void CoherentFieldPath::synthesize(int component, std::uint64_t seed, float dc, 
     s.lateral.execute();
     for (std::size_t p = 0; p < s.points; ++p) {
       std::complex<float>* dst = s.rows.data() + p * s.stride + k0;
-      for (std::size_t j = 0; j < bins; ++j) dst[j] = s.chunk[j * P + p];
+      for (std::size_t j = 0; j < bins; ++j) dst[j] = s.lateral_out[j * P + p];
     }
   }
   const std::size_t n = s.samples;
