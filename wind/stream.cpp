@@ -40,11 +40,14 @@ struct Series {
 // One component (u or v) at every point.
 struct Component {
   FilterBank active, incoming;
+  FilterBank pending;       // a swap requested while the blend could not be frozen (set_models)
   double covariance = 0.0;  // of the active and incoming outputs, during a swap
   std::vector<Series> series;
   // Series-major [s * hop + j], the current block; after the lateral transform its first
   // `points` rows are the points. out_incoming exists only during a swap.
   FftwBuffer<float> out_active, out_incoming;
+  // Coherence: one wavenumber's filter of each bank, designed when a block needs it.
+  std::vector<double> gain_active, gain_incoming;
 };
 
 }  // namespace
@@ -64,6 +67,8 @@ struct StreamGenerator::Impl {
   std::size_t pos = 0;      // read position in the current block, 0 .. hop
   std::uint64_t emitted = 0;
   bool swapping = false;
+  bool pending = false;    // comp[].pending holds the next swap, to start when this one ends
+  double pending_len = 0;  // its cross-fade, samples
   std::uint64_t swap_start = 0;
   double swap_len = 0.0;  // samples
 
@@ -88,6 +93,8 @@ struct StreamGenerator::Impl {
     designer->design(model, component, u_mean_ms, f);
   }
 
+  bool coherent() const { return layout.torus != 0; }
+
   FftwBuffer<float> block_buffer() const { return FftwBuffer<float>(layout.series * hop); }
 
   // The current window's noise into `window`; records where the next window starts.
@@ -98,15 +105,10 @@ struct StreamGenerator::Impl {
     g.fill(std::span<double>(window.data() + hop, m - hop));
   }
 
-  // Filters the spectrum of series s's window with its filter of `f` into out[s * hop ...].
-  void apply(const FilterBank& f, std::size_t s, FftwBuffer<float>& out) {
-    const std::size_t which = layout.filter_of[s];
-    if (f.filters == 1) {
-      for (std::size_t k = 0; k < f.bins; ++k) product[k] = spectrum[k] * f.gain_one[k];
-    } else {
-      const float* g = f.gain_many.data() + which * f.bins;
-      for (std::size_t k = 0; k < f.bins; ++k) product[k] = spectrum[k] * static_cast<double>(g[k]);
-    }
+  // Filters the spectrum of the current window with `gain` into out[s * hop ...].
+  void apply(const double* gain, std::size_t s, FftwBuffer<float>& out) {
+    const std::size_t bins = m / 2 + 1;
+    for (std::size_t k = 0; k < bins; ++k) product[k] = spectrum[k] * gain[k];
     c2r.execute_c2r(product.data(), window.data());
     // Valid outputs of the circular convolution with taps |j| < N/4 start at N/4.
     const double* y = window.data() + n / 4;
@@ -114,23 +116,34 @@ struct StreamGenerator::Impl {
     for (std::size_t j = 0; j < hop; ++j) dst[j] = static_cast<float>(y[j]);
   }
 
-  // Regenerates and filters series s's current window (with the incoming filter too if asked).
-  void filter_series(Component& c, std::size_t s, bool incoming_too) {
+  // Regenerates and filters series s's current window with the given gains (incoming: null
+  // outside a swap).
+  void filter_series(Component& c, std::size_t s, const double* active, const double* incoming) {
     load_window(c.series[s]);
     r2c.execute_r2c(window.data(), spectrum.data());
-    apply(c.active, s, c.out_active);
-    if (incoming_too) apply(c.incoming, s, c.out_incoming);
-  }
-
-  // With coherence: the series' filtered block becomes the points' (HC2R across series).
-  void combine(FftwBuffer<float>& out) {
-    if (layout.torus != 0) lateral.execute_r2r(out.data(), out.data());
+    apply(active, s, c.out_active);
+    if (incoming != nullptr) apply(incoming, s, c.out_incoming);
   }
 
   void filter_component(Component& c, bool incoming_too) {
-    for (std::size_t s = 0; s < layout.series; ++s) filter_series(c, s, incoming_too);
-    combine(c.out_active);
-    if (incoming_too) combine(c.out_incoming);
+    if (!coherent()) {
+      for (std::size_t s = 0; s < layout.series; ++s)
+        filter_series(c, s, c.active.gain_one.data(),
+                      incoming_too ? c.incoming.gain_one.data() : nullptr);
+      return;
+    }
+    // Wavenumber by wavenumber: its filter(s), then its one or two halfcomplex slots.
+    const std::size_t torus = layout.torus;
+    for (std::size_t q = 0; q < layout.filters; ++q) {
+      designer->gains(c.active, q, c.gain_active);
+      if (incoming_too) designer->gains(c.incoming, q, c.gain_incoming);
+      const double* in = incoming_too ? c.gain_incoming.data() : nullptr;
+      filter_series(c, q, c.gain_active.data(), in);
+      if (q != 0 && torus - q != q) filter_series(c, torus - q, c.gain_active.data(), in);
+    }
+    // The series' filtered block becomes the points' (HC2R across series, per step).
+    lateral.execute_r2r(c.out_active.data(), c.out_active.data());
+    if (incoming_too) lateral.execute_r2r(c.out_incoming.data(), c.out_incoming.data());
   }
 
   void next_block() {
@@ -147,9 +160,25 @@ struct StreamGenerator::Impl {
       std::swap(c.out_active, c.out_incoming);
       // Releasing is not allocating: next() stays allocation-free.
       c.incoming.clear();
-      c.out_incoming = FftwBuffer<float>();
+      if (!pending) c.out_incoming = FftwBuffer<float>();
     }
     swapping = false;
+    if (pending) start_pending();
+  }
+
+  // The deferred swap (set_models) begins where the last one ended: designed already, so this
+  // only moves banks, designs per wavenumber into scratch and refilters; nothing is allocated.
+  void start_pending() {
+    for (Component& c : comp) {
+      std::swap(c.incoming, c.pending);
+      c.pending.clear();
+      c.covariance = designer->covariance(c.active, c.incoming);
+      filter_component(c, true);
+    }
+    pending = false;
+    swapping = true;
+    swap_start = emitted;
+    swap_len = pending_len;
   }
 };
 
@@ -227,6 +256,10 @@ Expected<StreamGenerator, SynthesisError> StreamGenerator::create(const Config& 
     for (std::size_t i = 0; i < s.layout.series; ++i)
       comp.series.emplace_back(NormalGenerator::for_stream(config.seed, base + 2 * i + c));
     comp.out_active = s.block_buffer();
+    if (s.layout.torus != 0) {
+      comp.gain_active.assign(s.m / 2 + 1, 0.0);
+      comp.gain_incoming.assign(s.m / 2 + 1, 0.0);
+    }
   }
   if (s.layout.torus != 0) {
     s.lateral = FftwPlan<float>::hc2r_columns(s.layout.torus, s.hop, s.comp[0].out_active.data(),
@@ -312,9 +345,20 @@ Expected<void, SynthesisError> StreamGenerator::set_models(const SpectrumModel& 
     // Freeze the current blend into the active filter: filtering by g((1-a) H_o + a H_n) is
     // exactly what the blended output is at this instant, so the output stays continuous.
     const double a = s.blend_at(s.emitted);
-    for (Component& c : s.comp) {
-      detail::blend_bank(c.active, c.incoming, a, Impl::blend_gain(c, a), s.m);
+    bool frozen = true;
+    for (const Component& c : s.comp)
+      frozen = frozen && c.active.terms.size() + c.incoming.terms.size() <= detail::kMaxBankTerms;
+    if (!frozen) {
+      // Swaps arriving faster than they fade would grow a frozen coherent blend without
+      // bound: the running swap goes on, and this one starts when it ends (the latest request
+      // replaces any earlier waiting one), so the output stays continuous.
+      s.design(u_model, 0, u_model.mean_speed_ms, s.comp[0].pending);
+      s.design(v_model, 1, u_model.mean_speed_ms, s.comp[1].pending);
+      s.pending = true;
+      s.pending_len = std::max(crossfade_s / s.cfg.dt_s, 1.0);
+      return {};
     }
+    for (Component& c : s.comp) s.designer->blend(c.active, c.incoming, a, Impl::blend_gain(c, a));
     s.swapping = false;
   }
   s.design(u_model, 0, u_model.mean_speed_ms, s.comp[0].incoming);
@@ -330,7 +374,7 @@ Expected<void, SynthesisError> StreamGenerator::set_models(const SpectrumModel& 
     return {};
   }
   for (Component& c : s.comp) {
-    c.covariance = detail::bank_covariance(c.active, c.incoming, s.m);
+    c.covariance = s.designer->covariance(c.active, c.incoming);
     if (c.out_incoming.data() == nullptr) c.out_incoming = s.block_buffer();
     s.filter_component(c, true);
   }

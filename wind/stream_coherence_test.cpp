@@ -5,7 +5,9 @@
 // stream_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <vector>
 
@@ -135,6 +137,57 @@ TEST(StreamCoherence, AModelSwapKeepsTheCoherenceOrMovesItToTheNewModel) {
   during.expect_model(0, kDefaultDavenportDecayU, u.mean_speed_ms, mix, "during the fade");
   after.expect_model(0, kDefaultDavenportDecayU, fast.mean_speed_ms, high_band(fast),
                      "after the swap to the faster wind");
+}
+
+// Swaps requested faster than they fade: each is frozen into the blend until the blend would
+// grow past detail::kMaxBankTerms models, then the newest waits for the running fade to end.
+// Either way the output stays continuous: no increment stands out from the stream's own.
+TEST(StreamCoherence, SwapsFasterThanTheyFadeKeepTheOutputContinuous) {
+  const SpectrumModel u = case1(ModelKind::kOlesen), v = case1(ModelKind::kKaimalV);
+  auto g = StreamGenerator::create(config(31), u, v);
+  ASSERT_TRUE(g);
+  std::vector<float> su(kPoints * 10), sv(su.size());
+  std::vector<double> increments;
+  float last = 0;
+  bool first = true;
+  auto run = [&](std::size_t steps) {
+    for (std::size_t i = 0; i < steps; i += 10) {
+      ASSERT_TRUE(g->next(10, su, sv));
+      for (std::size_t k = 0; k < 10; ++k) {
+        if (!first) increments.push_back(std::fabs(static_cast<double>(su[k * kPoints] - last)));
+        last = su[k * kPoints];
+        first = false;
+      }
+    }
+  };
+  run(200);
+  constexpr int kSwaps = 12;  // beyond kMaxBankTerms: some must wait
+  for (int i = 0; i < kSwaps; ++i) {
+    SpectrumModel m = u;
+    m.mean_speed_ms = u.mean_speed_ms * (i % 2 == 0 ? 1.5 : 0.8);
+    m.ustar_ms = u.ustar_ms * (i % 2 == 0 ? 3.0 : 0.3);
+    SpectrumModel mv = v;
+    mv.mean_speed_ms = m.mean_speed_ms;
+    mv.ustar_ms = m.ustar_ms;
+    ASSERT_TRUE(g->set_models(m, mv, 20.0));  // 400 steps, requests 150 steps apart
+    run(150);
+  }
+  EXPECT_TRUE(g->swapping());
+  run(1000);  // the running fade, then the waiting one
+  EXPECT_FALSE(g->swapping());
+  // Each increment against the rms of its 100 neighbours: the level changes a lot between
+  // these models, so only the local scale says what a normal increment is. A Gaussian increment
+  // beyond 6 local sds has a chance of 2e-9; a jump between two different fields is of the
+  // order of the field's sd, ~10 times the increment's at 20 Hz.
+  constexpr std::size_t kHalfWindow = 50;
+  double worst = 0;
+  for (std::size_t k = kHalfWindow; k + kHalfWindow < increments.size(); ++k) {
+    double ss = 0;
+    for (std::size_t j = k - kHalfWindow; j <= k + kHalfWindow; ++j)
+      if (j != k) ss += increments[j] * increments[j];
+    worst = std::max(worst, increments[k] / std::sqrt(ss / (2 * kHalfWindow)));
+  }
+  EXPECT_LT(worst, 6.0);
 }
 
 }  // namespace

@@ -12,11 +12,16 @@
 // bank has one filter, gain sqrt(S / (2 dt)) w_H, and each point is its own series.
 //
 // Each filter is designed on the N-point grid (N = block_samples), its central N/2 taps kept
-// under a Tukey window, and stored as its real DFT on the overlap-save transform grid of m
-// points (1/m folded in).
+// under a Tukey window, and used as its real DFT on the overlap-save transform grid of m points
+// (1/m folded in). The one filter of independent points is kept. The P/2 + 1 filters of a
+// coherent bank would take (P/2 + 1)(m/2 + 1) values (2.4 MiB per component for the daemon), so
+// a coherent bank keeps only what they are made of, its models' gains and the frequency-only
+// factors of their eigenvalues, and FilterDesigner::gains() designs one filter at a time when a
+// block needs it (P/2 + 1 transform pairs per block, a fraction of the block's own work).
 
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "wind/coherence.hpp"
@@ -25,41 +30,53 @@
 
 namespace windlog::wind::detail {
 
-struct FilterBank {
-  std::size_t filters = 0, bins = 0;  // bins = m/2 + 1
-  std::vector<double> gain_one;       // filters == 1: the filter's gain, double
-  std::vector<float> gain_many;       // filters > 1: [f * bins + k], float (memory)
-  std::vector<double> weight;         // per filter, its factor in the output variance
-  double variance = 0.0;              // per point, for unit-variance noise
-
-  double gain(std::size_t f, std::size_t k) const {
-    return filters == 1 ? gain_one[k] : static_cast<double>(gain_many[f * bins + k]);
-  }
-  void clear();
+// One model's share of a coherent bank, on the design grid (N/2 + 1 bins): its high-band gain
+// sqrt(S / (2 dt)) w_H, and per bin the parts of lambda_n(q) that do not depend on q
+// (CirculantEmbedding::exponential_eigenvalues' closed form, split at q).
+struct CoherentTerm {
+  double weight = 1.0;
+  std::vector<double> gain;
+  std::vector<double> rho, denominator0, even, odd;
 };
 
-// sum over filters of weight_f * sum_j a_f[j] b_f[j], from the gains (Parseval on the m grid).
-double bank_covariance(const FilterBank& a, const FilterBank& b, std::size_t m);
-// a := g ((1 - x) a + x b) filter by filter, its variance recomputed.
-void blend_bank(FilterBank& a, const FilterBank& b, double x, double g, std::size_t m);
+struct FilterBank {
+  std::vector<double> gain_one;     // independent points: the filter on the transform grid
+  std::vector<CoherentTerm> terms;  // coherence: the bank is the weighted sum of these models
+  double variance = 0.0;            // per point, for unit-variance noise
+
+  bool coherent() const { return !terms.empty(); }
+  void clear();
+};
 
 struct LateralLayout {
   std::size_t series = 0;              // P with coherence, else the points
   std::size_t torus = 0;               // P (0 without coherence)
+  std::size_t filters = 1;             // P/2 + 1 with coherence
   std::vector<std::size_t> filter_of;  // per series
 };
 LateralLayout lateral_layout(std::size_t points, const CoherenceModel& coherence,
                              LateralDomain domain);
 
+// A swap during a swap freezes the blend into a bank of the terms of both; beyond this many,
+// the running swap is completed at once instead (StreamGenerator::set_models).
+inline constexpr std::size_t kMaxBankTerms = 8;
+
 class FilterDesigner {
  public:
-  // n: design length, m: transform length.
+  // n: design length, m: transform length. With coherence allocates the design buffers once.
   FilterDesigner(std::size_t n, std::size_t m, double dt_s, double lowcut_hz, Crossover crossover,
                  const LateralLayout& layout, const CoherenceModel& coherence, double spacing_m);
   ~FilterDesigner();
 
-  // component 0 = u, 1 = v; the coherence uses u_mean_ms and height_m of the u model.
+  // component 0 = u, 1 = v; the coherence uses u_mean_ms and height_m of the u model. Allocates.
   void design(const SpectrumModel& model, int component, double u_mean_ms, FilterBank& out);
+  // Filter q of a coherent bank on the transform grid into gain (m/2 + 1 values). No allocation.
+  void gains(const FilterBank& bank, std::size_t q, std::span<double> gain);
+  // sum over filters of their weight in the output variance times sum_j a_j b_j.
+  double covariance(const FilterBank& a, const FilterBank& b);
+  // a := g ((1 - x) a + x b), its variance recomputed. False, and nothing changed, if a
+  // coherent result would exceed kMaxBankTerms terms.
+  bool blend(FilterBank& a, const FilterBank& b, double x, double g);
   const EmbeddingStats& stats() const;
 
  private:
