@@ -17,8 +17,11 @@ constexpr double kMinRampS = 0.01, kMaxRampS = 2.0;
 // The high band's outputs per transform: its filter spans 16 384 taps at 60 Hz, but the output
 // buffer is only points x hop floats per component (512 KiB at 64 points), instead of
 // points x 16 384 with the default hop; the transforms (18 432 points, every 34 s) cost
-// well under 1 % of a core.
+// well under 1 % of a core. A coherent stream has about twice as many series as points (the
+// embedding's torus, wind/coherence.hpp), so it takes half the hop: the same buffer size, for
+// twice the transforms (still about 1 % of a core).
 constexpr std::size_t kHighBandHopSamples = 2048;
+constexpr std::size_t kCoherentHighBandHopSamples = 1024;
 
 }  // namespace
 
@@ -30,7 +33,9 @@ Expected<std::unique_ptr<LiveField>, std::string> LiveField::create(const LiveFi
   gc.points = opt.points;
   gc.dt_s = dt_s;
   gc.block_samples = wind::StreamGenerator::recommended_block_samples(dt_s, opt.lowcut_hz);
-  gc.hop_samples = std::min(kHighBandHopSamples, gc.block_samples / 2);
+  const bool coherent = opt.coherence.kind != wind::CoherenceKind::kNone && opt.points > 1;
+  gc.hop_samples =
+      std::min(coherent ? kCoherentHighBandHopSamples : kHighBandHopSamples, gc.block_samples / 2);
   gc.seed =
       opt.seed != 0
           ? opt.seed

@@ -78,7 +78,7 @@ TEST(DaemonCoherence, StreamedFramesAreCoherentAcrossTheWindAsTheModelSays) {
   gc.points = kPoints;
   gc.dt_s = dt_s;
   gc.block_samples = wind::StreamGenerator::recommended_block_samples(dt_s, kLowcutHz);
-  gc.hop_samples = 2048;
+  gc.hop_samples = 1024;  // the daemon's coherent hop (daemon/live_field.cpp)
   gc.lowcut_hz = kLowcutHz;
   gc.coherence = coherence;
   gc.spacing_m = kSpacingM;

@@ -32,9 +32,10 @@ using detail::kCoherentStreamBase;
 // One series (a point, or a lateral wavenumber slot with coherence) of one component. Its noise
 // is never stored: a window is regenerated from the generator state at its first sample.
 struct Series {
-  explicit Series(const NormalGenerator& g) : window_start(g), next_start(g) {}
-  NormalGenerator window_start;  // at the first noise sample of the current window
-  NormalGenerator next_start;    // at the first noise sample of the next window (hop later)
+  explicit Series(const NormalGenerator& g) : window_start(g) {}
+  // At the first noise sample of the current window. Only this one state is kept (a generator
+  // holds a block of values, 2 KiB): the next window's start is drawn again when it is due.
+  NormalGenerator window_start;
 };
 
 // One component (u or v) at every point.
@@ -89,20 +90,24 @@ struct StreamGenerator::Impl {
     return raw > 0 ? std::sqrt(want / raw) : 0.0;
   }
 
+  // Designs `f` for comp[component] (its gain buffers are the designer's scratch).
   void design(const SpectrumModel& model, int component, double u_mean_ms, FilterBank& f) {
-    designer->design(model, component, u_mean_ms, f);
+    Component& c = comp[component];
+    designer->design(model, component, u_mean_ms, f, c.gain_active, c.gain_incoming);
+  }
+
+  double covariance(Component& c) {
+    return designer->covariance(c.active, c.incoming, c.gain_active, c.gain_incoming);
   }
 
   bool coherent() const { return layout.torus != 0; }
 
   FftwBuffer<float> block_buffer() const { return FftwBuffer<float>(layout.series * hop); }
 
-  // The current window's noise into `window`; records where the next window starts.
-  void load_window(Series& s) {
+  // The current window's noise into `window`.
+  void load_window(const Series& s) {
     NormalGenerator g = s.window_start;
-    g.fill(std::span<double>(window.data(), hop));
-    s.next_start = g;
-    g.fill(std::span<double>(window.data() + hop, m - hop));
+    g.fill(std::span<double>(window.data(), m));
   }
 
   // Filters the spectrum of the current window with `gain` into out[s * hop ...].
@@ -148,7 +153,9 @@ struct StreamGenerator::Impl {
 
   void next_block() {
     for (Component& c : comp) {
-      for (Series& s : c.series) s.window_start = s.next_start;
+      // Each window starts hop draws after the last: draw them again (into the scratch window,
+      // which load_window overwrites) rather than keep a second generator per series.
+      for (Series& s : c.series) s.window_start.fill(std::span<double>(window.data(), hop));
       filter_component(c, swapping);
     }
     pos = 0;
@@ -172,7 +179,7 @@ struct StreamGenerator::Impl {
     for (Component& c : comp) {
       std::swap(c.incoming, c.pending);
       c.pending.clear();
-      c.covariance = designer->covariance(c.active, c.incoming);
+      c.covariance = covariance(c);
       filter_component(c, true);
     }
     pending = false;
@@ -245,9 +252,9 @@ Expected<StreamGenerator, SynthesisError> StreamGenerator::create(const Config& 
   s.r2c = Plan::r2c(s.m, s.window.data(), s.spectrum.data(), FFTW_ESTIMATE);
   s.c2r = Plan::c2r(s.m, s.product.data(), s.window.data(), FFTW_ESTIMATE);
   s.layout = detail::lateral_layout(config.points, config.coherence, config.lateral);
-  s.designer = std::make_unique<detail::FilterDesigner>(s.n, s.m, config.dt_s, config.lowcut_hz,
-                                                        config.crossover, s.layout,
-                                                        config.coherence, config.spacing_m);
+  s.designer = std::make_unique<detail::FilterDesigner>(
+      s.n, s.m, config.dt_s, config.lowcut_hz, config.crossover, s.layout, config.coherence,
+      config.spacing_m, s.window.data(), s.spectrum.data());
   // Independent points keep streams 2p + c; the lateral series of a coherent stream use their own.
   const std::uint64_t base = s.layout.torus == 0 ? 0 : kCoherentStreamBase;
   for (std::size_t c = 0; c < 2; ++c) {
@@ -358,7 +365,9 @@ Expected<void, SynthesisError> StreamGenerator::set_models(const SpectrumModel& 
       s.pending_len = std::max(crossfade_s / s.cfg.dt_s, 1.0);
       return {};
     }
-    for (Component& c : s.comp) s.designer->blend(c.active, c.incoming, a, Impl::blend_gain(c, a));
+    for (Component& c : s.comp)
+      s.designer->blend(c.active, c.incoming, a, Impl::blend_gain(c, a), c.gain_active,
+                        c.gain_incoming);
     s.swapping = false;
   }
   s.design(u_model, 0, u_model.mean_speed_ms, s.comp[0].incoming);
@@ -374,7 +383,7 @@ Expected<void, SynthesisError> StreamGenerator::set_models(const SpectrumModel& 
     return {};
   }
   for (Component& c : s.comp) {
-    c.covariance = s.designer->covariance(c.active, c.incoming);
+    c.covariance = s.covariance(c);
     if (c.out_incoming.data() == nullptr) c.out_incoming = s.block_buffer();
     s.filter_component(c, true);
   }

@@ -74,11 +74,11 @@ struct FilterDesigner::Impl {
   double spacing_m = 0;
   EmbeddingStats stats;
   // Coherence only: the design grid and the transform grid, made once.
-  ComplexBuffer design;
-  RealBuffer taps, window;
-  ComplexBuffer spectrum;
+  ComplexBuffer design;                      // in place: the N/2 + 1 bins in, the N taps out
+  double* window = nullptr;                  // the caller's transform-grid scratch (m values)
+  std::complex<double>* spectrum = nullptr;  // and its m/2 + 1 bins
   Plan c2r, r2c;
-  std::vector<double> taper, sin2_half, cos_half, scratch_a, scratch_b;
+  std::vector<double> taper, sin2_half, cos_half;
 
   std::size_t bins_n() const { return n / 2 + 1; }
   std::size_t bins_m() const { return m / 2 + 1; }
@@ -90,19 +90,22 @@ struct FilterDesigner::Impl {
 
   // lambda_q of `t` at design bin k (the closed form of wind/coherence.hpp, split at q).
   double lambda(const CoherentTerm& t, std::size_t k, std::size_t q) const {
-    const double rho = t.rho[k], om_sq = t.denominator0[k];
-    const double d = om_sq + rho * sin2_half[q];
+    const auto om = static_cast<double>(t.one_minus[k]);
+    const double rho = 1.0 - om;
+    const double d = om * om + rho * sin2_half[q];
     if (!(d > 0)) return q == 0 ? static_cast<double>(layout.torus) : 0.0;  // coh = 1: a = 0
-    if (layout.torus % 2 == 0) return (q % 2 == 0 ? t.even[k] : t.odd[k]) / d;
-    if (q == 0) return t.even[k] / d;
+    const auto first = static_cast<double>(t.first[k]);
+    if (layout.torus % 2 == 0) return om * (1.0 + rho) * (q % 2 == 0 ? first : 2.0 - first) / d;
+    if (q == 0) return om * first / d;
     const double sign = q % 2 == 0 ? 1.0 : -1.0;
-    return std::sqrt(om_sq) * (1.0 + rho - sign * t.odd[k] * cos_half[q]) / d;
+    return om * (1.0 + rho - sign * static_cast<double>(t.second[k]) * cos_half[q]) / d;
   }
 };
 
 FilterDesigner::FilterDesigner(std::size_t n, std::size_t m, double dt_s, double lowcut_hz,
                                Crossover crossover, const LateralLayout& layout,
-                               const CoherenceModel& coherence, double spacing_m)
+                               const CoherenceModel& coherence, double spacing_m, double* window,
+                               std::complex<double>* spectrum)
     : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   d.n = n;
@@ -115,11 +118,10 @@ FilterDesigner::FilterDesigner(std::size_t n, std::size_t m, double dt_s, double
   d.spacing_m = spacing_m;
   if (layout.torus == 0) return;
   d.design = ComplexBuffer(d.bins_n());
-  d.taps = RealBuffer(n);
-  d.window = RealBuffer(m);
-  d.spectrum = ComplexBuffer(d.bins_m());
-  d.c2r = Plan::c2r(n, d.design.data(), d.taps.data(), FFTW_ESTIMATE);
-  d.r2c = Plan::r2c(m, d.window.data(), d.spectrum.data(), FFTW_ESTIMATE);
+  d.window = window;
+  d.spectrum = spectrum;
+  d.c2r = Plan::c2r(n, d.design.data(), reinterpret_cast<double*>(d.design.data()), FFTW_ESTIMATE);
+  d.r2c = Plan::r2c(m, d.window, d.spectrum, FFTW_ESTIMATE);
   d.taper.resize(n / 4);
   for (std::size_t j = 0; j < n / 4; ++j) d.taper[j] = tukey(j, n) / static_cast<double>(n);
   const std::size_t p = layout.torus;
@@ -128,8 +130,6 @@ FilterDesigner::FilterDesigner(std::size_t n, std::size_t m, double dt_s, double
     d.sin2_half.push_back(4.0 * std::sin(h) * std::sin(h));
     d.cos_half.push_back(std::cos(h));
   }
-  d.scratch_a.resize(d.bins_m());
-  d.scratch_b.resize(d.bins_m());
 }
 
 FilterDesigner::~FilterDesigner() = default;
@@ -139,7 +139,8 @@ const EmbeddingStats& FilterDesigner::stats() const {
 }
 
 void FilterDesigner::design(const SpectrumModel& model, int component, double u_mean_ms,
-                            FilterBank& out) {
+                            FilterBank& out, std::span<double> scratch_a,
+                            std::span<double> scratch_b) {
   Impl& d = *impl_;
   const std::size_t n = d.n, m = d.m, bins_n = d.bins_n();
   const double df = 1.0 / (static_cast<double>(n) * d.dt_s);
@@ -152,38 +153,34 @@ void FilterDesigner::design(const SpectrumModel& model, int component, double u_
   };
   if (d.layout.torus != 0) {
     CoherentTerm t;
-    t.gain.resize(bins_n);
-    t.rho.resize(bins_n);
-    t.denominator0.resize(bins_n);
-    t.even.resize(bins_n);
-    t.odd.resize(bins_n);
     const std::size_t p = d.layout.torus;
+    t.gain.resize(bins_n);
+    t.one_minus.resize(bins_n);
+    t.first.resize(bins_n);
+    if (p % 2 == 1) t.second.resize(bins_n);
     for (std::size_t k = 0; k < bins_n; ++k) {
-      t.gain[k] = k == 0 ? 0.0 : high_band(k);
+      t.gain[k] = k == 0 ? 0.0f : static_cast<float>(high_band(k));
       const double a =
           coherence_decay_per_spacing(d.coherence, component, d.spacing_m,
                                       df * static_cast<double>(k), u_mean_ms, model.height_m);
       const bool independent = !(a < std::numeric_limits<double>::infinity());
       const double rho = independent ? 0.0 : std::exp(-a);
-      const double one_minus = independent ? 1.0 : -std::expm1(-a);  // 1 - rho, exact near 1
-      t.rho[k] = rho;
-      t.denominator0[k] = one_minus * one_minus;
+      t.one_minus[k] = independent ? 1.0f : static_cast<float>(-std::expm1(-a));
       if (p % 2 == 0) {
-        const double below = independent ? 1.0 : -std::expm1(-a * static_cast<double>(p / 2));
-        t.even[k] = one_minus * (1.0 + rho) * below;         // (1 - rho^2)(1 - rho^K)
-        t.odd[k] = one_minus * (1.0 + rho) * (2.0 - below);  // (1 - rho^2)(1 + rho^K)
+        t.first[k] =
+            independent ? 1.0f : static_cast<float>(-std::expm1(-a * static_cast<double>(p / 2)));
       } else {
         const double k1 = static_cast<double>((p + 1) / 2);
-        // q = 0: (1 - rho)((1 - rho^(K+1)) + rho (1 - rho^K)), free of cancellation.
-        t.even[k] = independent
-                        ? 1.0
-                        : one_minus * (-std::expm1(-a * k1) - rho * std::expm1(-a * (k1 - 1.0)));
-        t.odd[k] = independent ? 0.0 : 2.0 * std::exp(-a * k1);  // 2 rho^(K+1)
+        t.first[k] =
+            independent
+                ? 1.0f
+                : static_cast<float>(-std::expm1(-a * k1) - rho * std::expm1(-a * (k1 - 1.0)));
+        t.second[k] = independent ? 0.0f : static_cast<float>(2.0 * std::exp(-a * k1));
       }
     }
     d.stats.rows += bins_n;
     out.terms.push_back(std::move(t));
-    out.variance = covariance(out, out);
+    out.variance = covariance(out, out, scratch_a, scratch_b);
     return;
   }
   // Independent points: one filter, kept. Its buffers and plans live only here.
@@ -219,14 +216,15 @@ void FilterDesigner::gains(const FilterBank& bank, std::size_t q, std::span<doub
   for (std::size_t k = 0; k < d.bins_n(); ++k) {
     double g = 0.0;
     for (const CoherentTerm& t : bank.terms)
-      g += t.weight * t.gain[k] * std::sqrt(d.lambda(t, k, q) * inv_torus);
+      g += t.weight * static_cast<double>(t.gain[k]) * std::sqrt(d.lambda(t, k, q) * inv_torus);
     d.design[k] = g * w_q;
   }
   d.c2r.execute();
   const std::size_t half = n / 4;
-  std::fill_n(d.window.data(), m, 0.0);
+  std::fill_n(d.window, m, 0.0);
+  const double* taps = reinterpret_cast<const double*>(d.design.data());
   for (std::size_t j = 0; j < half; ++j) {
-    const double h = d.taper[j] * d.taps[j];
+    const double h = d.taper[j] * taps[j];
     d.window[j] = h;
     if (j > 0) d.window[m - j] = h;
   }
@@ -235,23 +233,25 @@ void FilterDesigner::gains(const FilterBank& bank, std::size_t q, std::span<doub
     out[k] = d.spectrum[k].real() / static_cast<double>(m);
 }
 
-double FilterDesigner::covariance(const FilterBank& a, const FilterBank& b) {
+double FilterDesigner::covariance(const FilterBank& a, const FilterBank& b,
+                                  std::span<double> scratch_a, std::span<double> scratch_b) {
   Impl& d = *impl_;
   if (!a.coherent()) return parseval(a.gain_one, b.gain_one, d.m);
   double s = 0.0;
   for (std::size_t q = 0; q < d.layout.filters; ++q) {
-    gains(a, q, d.scratch_a);
-    gains(b, q, d.scratch_b);
-    s += d.variance_weight(q) * parseval(d.scratch_a, d.scratch_b, d.m);
+    gains(a, q, scratch_a);
+    gains(b, q, scratch_b);
+    s += d.variance_weight(q) * parseval(scratch_a, scratch_b, d.m);
   }
   return s;
 }
 
-bool FilterDesigner::blend(FilterBank& a, const FilterBank& b, double x, double g) {
+bool FilterDesigner::blend(FilterBank& a, const FilterBank& b, double x, double g,
+                           std::span<double> scratch_a, std::span<double> scratch_b) {
   if (!a.coherent()) {
     for (std::size_t i = 0; i < a.gain_one.size(); ++i)
       a.gain_one[i] = g * ((1 - x) * a.gain_one[i] + x * b.gain_one[i]);
-    a.variance = covariance(a, a);
+    a.variance = covariance(a, a, scratch_a, scratch_b);
     return true;
   }
   if (a.terms.size() + b.terms.size() > kMaxBankTerms) return false;
@@ -261,7 +261,7 @@ bool FilterDesigner::blend(FilterBank& a, const FilterBank& b, double x, double 
     t.weight *= g * x;
     a.terms.push_back(std::move(t));
   }
-  a.variance = covariance(a, a);
+  a.variance = covariance(a, a, scratch_a, scratch_b);
   return true;
 }
 

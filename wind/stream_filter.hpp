@@ -19,6 +19,7 @@
 // factors of their eigenvalues, and FilterDesigner::gains() designs one filter at a time when a
 // block needs it (P/2 + 1 transform pairs per block, a fraction of the block's own work).
 
+#include <complex>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -32,11 +33,13 @@ namespace windlog::wind::detail {
 
 // One model's share of a coherent bank, on the design grid (N/2 + 1 bins): its high-band gain
 // sqrt(S / (2 dt)) w_H, and per bin the parts of lambda_n(q) that do not depend on q
-// (CirculantEmbedding::exponential_eigenvalues' closed form, split at q).
+// (CirculantEmbedding::exponential_eigenvalues' closed form, split at q): 1 - rho, and for an
+// even torus 1 - rho^(P/2); for an odd one (1 - rho^K+1) + rho (1 - rho^K) and 2 rho^(K+1),
+// K = (P - 1)/2. Float, like the field's tables (the stream's output is float); the
+// differences 1 - x are computed with expm1 before rounding, so they keep their precision.
 struct CoherentTerm {
   double weight = 1.0;
-  std::vector<double> gain;
-  std::vector<double> rho, denominator0, even, odd;
+  std::vector<float> gain, one_minus, first, second;
 };
 
 struct FilterBank {
@@ -63,20 +66,28 @@ inline constexpr std::size_t kMaxBankTerms = 8;
 
 class FilterDesigner {
  public:
-  // n: design length, m: transform length. With coherence allocates the design buffers once.
+  // n: design length, m: transform length. With coherence allocates the design buffers once;
+  // window (m values) and spectrum (m/2 + 1 bins) are the caller's transform-grid scratch, with
+  // FFTW's alignment, which gains() and covariance() overwrite.
   FilterDesigner(std::size_t n, std::size_t m, double dt_s, double lowcut_hz, Crossover crossover,
-                 const LateralLayout& layout, const CoherenceModel& coherence, double spacing_m);
+                 const LateralLayout& layout, const CoherenceModel& coherence, double spacing_m,
+                 double* window, std::complex<double>* spectrum);
   ~FilterDesigner();
 
+  // scratch_a, scratch_b: the caller's m/2 + 1 values each (coherence only), for the filters
+  // whose variance these compute.
   // component 0 = u, 1 = v; the coherence uses u_mean_ms and height_m of the u model. Allocates.
-  void design(const SpectrumModel& model, int component, double u_mean_ms, FilterBank& out);
+  void design(const SpectrumModel& model, int component, double u_mean_ms, FilterBank& out,
+              std::span<double> scratch_a, std::span<double> scratch_b);
   // Filter q of a coherent bank on the transform grid into gain (m/2 + 1 values). No allocation.
   void gains(const FilterBank& bank, std::size_t q, std::span<double> gain);
   // sum over filters of their weight in the output variance times sum_j a_j b_j.
-  double covariance(const FilterBank& a, const FilterBank& b);
+  double covariance(const FilterBank& a, const FilterBank& b, std::span<double> scratch_a,
+                    std::span<double> scratch_b);
   // a := g ((1 - x) a + x b), its variance recomputed. False, and nothing changed, if a
   // coherent result would exceed kMaxBankTerms terms.
-  bool blend(FilterBank& a, const FilterBank& b, double x, double g);
+  bool blend(FilterBank& a, const FilterBank& b, double x, double g, std::span<double> scratch_a,
+             std::span<double> scratch_b);
   const EmbeddingStats& stats() const;
 
  private:
