@@ -14,6 +14,7 @@ namespace {
 constexpr std::size_t kMaxStepsPerAdvance = 1 << 16;
 constexpr double kIntervalSmoothing = 0.2;  // EMA weight of the newest inter-sample time
 constexpr double kMinRampS = 0.01, kMaxRampS = 2.0;
+constexpr double kFillMarginS = 2.0;  // history generated beyond a new grid's reach
 // The high band's outputs per transform: its filter spans 16 384 taps at 60 Hz, but the output
 // buffer is only points x hop floats per component (512 KiB at 64 points), instead of
 // points x 16 384 with the default hop; the transforms (18 432 points, every 34 s) cost
@@ -125,14 +126,18 @@ Expected<void, std::string> LiveField::set_models(const wind::SpectrumModel& u,
   return {};
 }
 
-void LiveField::advance_to(double t_s) {
+void LiveField::advance_to(double t_s, double lag_s) {
   if (any_generated_ && t_s <= generated_until_s_) return;
   std::size_t steps = 0;
   if (!any_generated_ || t_s - generated_until_s_ > opt_.history_s) {
     // Nothing to continue from (start, or nobody watched for longer than the history): fill
-    // the history ending at t_s; the generator's own output is continuous regardless.
+    // the history ending at t_s; the generator's own output is continuous regardless. Only as
+    // much as this grid reaches back (plus a margin), not all of history_s: the event loop
+    // waits for these steps, and generating a minute of a coherent field takes a third of a
+    // second, which would stall every stream. The history grows in real time from here.
     // Steps sit on the grid k * dt (see render()).
-    steps = static_cast<std::size_t>(std::ceil(opt_.history_s / dt_s_));
+    const double fill_s = std::min(opt_.history_s, lag_s + kFillMarginS);
+    steps = static_cast<std::size_t>(std::ceil(fill_s / dt_s_));
     generated_until_s_ = std::floor(t_s / dt_s_) * dt_s_ - static_cast<double>(steps) * dt_s_;
   } else {
     steps = static_cast<std::size_t>(std::ceil((t_s - generated_until_s_) / dt_s_));
@@ -178,10 +183,10 @@ void LiveField::check_grid(const server::GroupKey& key) {
 
 server::SharedFrame LiveField::render(const server::GroupKey& key, std::uint64_t seq, double t_s) {
   check_grid(key);
-  advance_to(t_s);
   const double factor = wind::scale_to_height(1.0, opt_.sensor_height_m, key.height_m, opt_.alpha);
   const double mean_ms = low_band_at(t_s) * factor;
   const double convect_ms = std::max(mean_ms, kMinConvectionSpeedMs);
+  advance_to(t_s, static_cast<double>(key.grid.nx - 1) * key.grid.dx_m / convect_ms);
   const auto cells = static_cast<std::size_t>(key.grid.nx) * static_cast<std::size_t>(key.grid.ny);
   grid_u_.resize(cells);
   grid_v_.resize(cells);

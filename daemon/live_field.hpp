@@ -51,7 +51,9 @@ class LiveField : public server::FrameSource {
   double low_band_at(double t_s) const;
   // Logs, once per lateral grid shape, a grid finer than the points or wider than their line.
   void check_grid(const server::GroupKey& key);
-  void advance_to(double t_s);
+  // Generates up to t_s; after a (re)start, lag_s (the grid's farthest x / U) says how much
+  // history to make at once.
+  void advance_to(double t_s, double lag_s);
 
   LiveFieldOptions opt_;
   std::unique_ptr<HighBand> high_;
