@@ -12,10 +12,23 @@
 #include <optional>
 #include <vector>
 
+#include "daemon/config.hpp"
+#include "daemon/live_model.hpp"
 #include "protocol/field_frame.hpp"
 #include "tests/harness.hpp"
 
 namespace windlog::tests {
+
+// The model a Station without a meter streams (harness defaults: 3 m, suburban, case 1 at its
+// 3.81 m/s): the daemon's default model, never refitted.
+inline daemon::LiveModel meterless_station_model() {
+  daemon::Config config;
+  config.site.height_m = 3;
+  config.site.roughness_m = 0.3;
+  config.model.default_model = "case1";
+  config.model.default_speed_ms = 3.81;
+  return daemon::default_model(config);
+}
 
 struct ColumnSeries {
   // u[row][k], v[row][k]: sequence k counted from the first frame (v empty unless streamed).

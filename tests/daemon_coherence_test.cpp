@@ -61,12 +61,7 @@ TEST(DaemonCoherence, StreamedFramesAreCoherentAcrossTheWindAsTheModelSays) {
   const Lines& v = streamed.v;
   ASSERT_EQ(v.size(), kPoints);
 
-  daemon::Config config;
-  config.site.height_m = 3;
-  config.site.roughness_m = 0.3;
-  config.model.default_model = "case1";
-  config.model.default_speed_ms = 3.81;
-  const auto model = daemon::default_model(config);
+  const auto model = meterless_station_model();
   const wind::CoherenceModel coherence{wind::CoherenceKind::kDavenport,
                                        wind::kDefaultDavenportDecayU,
                                        wind::kDefaultDavenportDecayV};

@@ -65,12 +65,7 @@ TEST(DaemonPsd, StreamedTurbulenceMatchesTheModelPerOctave) {
   }
 
   // The daemon's default model (case1 at 3 m, suburban) and the generator's high-band weight.
-  daemon::Config config;
-  config.site.height_m = 3;
-  config.site.roughness_m = 0.3;
-  config.model.default_model = "case1";
-  config.model.default_speed_ms = 3.81;
-  const auto model = daemon::default_model(config);
+  const auto model = meterless_station_model();
   int octaves = 0;
   for (double lo = kFirstOctaveHz; 2 * lo <= kRateHz / 2; lo *= 2) {
     double measured = 0, expected = 0;
