@@ -209,46 +209,39 @@ void CirculantEmbedding::eigenvalues(std::span<const double> row, std::span<doub
   }
 }
 
+CirculantEmbedding::ExponentialRow CirculantEmbedding::exponential_row(double a) const {
+  ExponentialRow r;  // a = infinity: rho = 0, the identity
+  if (!(a < std::numeric_limits<double>::infinity())) return r;
+  const std::size_t p = torus_;
+  const double rho = std::exp(-a);
+  r.one_minus = -std::expm1(-a);
+  if (p % 2 == 0) {
+    r.first = -std::expm1(-a * static_cast<double>(p / 2));
+  } else {
+    const double k1 = static_cast<double>((p + 1) / 2);
+    // 1 + rho - 2 rho^(K+1) = (1 - rho^(K+1)) + rho (1 - rho^K), free of cancellation.
+    r.first = -std::expm1(-a * k1) - rho * std::expm1(-a * (k1 - 1.0));
+    r.second = 2.0 * std::exp(-a * k1);
+  }
+  return r;
+}
+
+double CirculantEmbedding::exponential_eigenvalue(const ExponentialRow& row, std::size_t q) const {
+  const double om = row.one_minus, rho = 1.0 - om;
+  // D = 1 - 2 rho cos theta + rho^2 = (1 - rho)^2 + 4 rho sin^2(theta / 2).
+  const double d = om * om + rho * impl_->sin2_half[q];
+  if (!(d > 0)) return q == 0 ? static_cast<double>(torus_) : 0.0;  // coh = 1 (a = 0): all in q = 0
+  if (torus_ % 2 == 0) return om * (1.0 + rho) * (q % 2 == 0 ? row.first : 2.0 - row.first) / d;
+  if (q == 0) return om * row.first / d;
+  const double sign = q % 2 == 0 ? 1.0 : -1.0;
+  return om * (1.0 + rho - sign * row.second * impl_->cos_half[q]) / d;
+}
+
 void CirculantEmbedding::exponential_eigenvalues(double a, std::span<double> out,
                                                  EmbeddingStats& stats) const {
   ++stats.rows;
-  const std::size_t p = torus_;
-  if (!(a < std::numeric_limits<double>::infinity())) {
-    std::fill(out.begin(), out.end(), 1.0);  // rho = 0: the identity
-    return;
-  }
-  if (a == 0.0) {  // coh = 1 at every distance (Davenport at n = 0): all in q = 0
-    std::fill(out.begin(), out.end(), 0.0);
-    if (!out.empty()) out[0] = static_cast<double>(p);
-    return;
-  }
-  const double rho = std::exp(-a);
-  const double one_minus = -std::expm1(-a);  // 1 - rho
-  const double one_minus_sq = one_minus * one_minus;
-  if (p % 2 == 0) {
-    const double k = static_cast<double>(p / 2);
-    const double below = -std::expm1(-a * k);    // 1 - rho^K
-    const double above = 2.0 - below;            // 1 + rho^K
-    const double num = one_minus * (1.0 + rho);  // 1 - rho^2
-    // Even and odd q apart, so that each loop is a plain vectorisable one.
-    const double* sin2 = impl_->sin2_half.data();
-    double* o = out.data();
-    const double even = num * below, odd = num * above;
-    for (std::size_t q = 0; q < out.size(); q += 2) o[q] = even / (one_minus_sq + rho * sin2[q]);
-    for (std::size_t q = 1; q < out.size(); q += 2) o[q] = odd / (one_minus_sq + rho * sin2[q]);
-  } else {
-    const double k1 = static_cast<double>((p + 1) / 2);
-    const double rho_k1 = std::exp(-a * k1);
-    // q = 0: 1 + rho - 2 rho^(K+1) = (1 - rho^(K+1)) + rho (1 - rho^K), free of cancellation.
-    const double bracket0 = -std::expm1(-a * k1) - rho * std::expm1(-a * (k1 - 1.0));
-    for (std::size_t q = 0; q < out.size(); ++q) {
-      const double d = one_minus_sq + rho * impl_->sin2_half[q];
-      const double sign = q % 2 == 0 ? 1.0 : -1.0;
-      const double bracket =
-          q == 0 ? bracket0 : 1.0 + rho - 2.0 * sign * rho_k1 * impl_->cos_half[q];
-      out[q] = one_minus * bracket / d;
-    }
-  }
+  const ExponentialRow row = exponential_row(a);
+  for (std::size_t q = 0; q < out.size(); ++q) out[q] = exponential_eigenvalue(row, q);
 }
 
 }  // namespace windlog::wind

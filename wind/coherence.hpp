@@ -118,6 +118,17 @@ class CirculantEmbedding {
   void exponential_eigenvalues(double a, std::span<double> eigenvalues,
                                EmbeddingStats& stats) const;
 
+  // The same closed form split at q, for callers that keep the frequency's part and evaluate
+  // the wavenumbers later (the stream's filters): the q-independent factors of one row, and
+  // lambda_q from them. rho = 1 - one_minus; first is 1 - rho^(P/2) for an even torus and
+  // (1 - rho^(K+1)) + rho (1 - rho^K) for an odd one (K = (P - 1)/2), second 2 rho^(K+1) (odd
+  // only); the differences come from expm1, so they keep their precision as rho -> 1.
+  struct ExponentialRow {
+    double one_minus = 1.0, first = 1.0, second = 0.0;
+  };
+  ExponentialRow exponential_row(double a) const;
+  double exponential_eigenvalue(const ExponentialRow& row, std::size_t q) const;
+
  private:
   struct Impl;
   std::size_t torus_ = 0;

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <complex>
-#include <limits>
 #include <numbers>
+#include <optional>
 
 #include "wind/fftw.hpp"
 
@@ -78,7 +78,8 @@ struct FilterDesigner::Impl {
   double* window = nullptr;                  // the caller's transform-grid scratch (m values)
   std::complex<double>* spectrum = nullptr;  // and its m/2 + 1 bins
   Plan c2r, r2c;
-  std::vector<double> taper, sin2_half, cos_half;
+  std::vector<double> taper;
+  std::optional<CirculantEmbedding> embedding;  // the closed form of the eigenvalues
 
   std::size_t bins_n() const { return n / 2 + 1; }
   std::size_t bins_m() const { return m / 2 + 1; }
@@ -88,17 +89,13 @@ struct FilterDesigner::Impl {
   // HC2R doubles every interior wavenumber's real and imaginary slot: 2^2 in the variance.
   double variance_weight(std::size_t q) const { return edge(q) ? 1.0 : 4.0; }
 
-  // lambda_q of `t` at design bin k (the closed form of wind/coherence.hpp, split at q).
+  // lambda_q of `t` at design bin k.
   double lambda(const CoherentTerm& t, std::size_t k, std::size_t q) const {
-    const auto om = static_cast<double>(t.one_minus[k]);
-    const double rho = 1.0 - om;
-    const double d = om * om + rho * sin2_half[q];
-    if (!(d > 0)) return q == 0 ? static_cast<double>(layout.torus) : 0.0;  // coh = 1: a = 0
-    const auto first = static_cast<double>(t.first[k]);
-    if (layout.torus % 2 == 0) return om * (1.0 + rho) * (q % 2 == 0 ? first : 2.0 - first) / d;
-    if (q == 0) return om * first / d;
-    const double sign = q % 2 == 0 ? 1.0 : -1.0;
-    return om * (1.0 + rho - sign * static_cast<double>(t.second[k]) * cos_half[q]) / d;
+    CirculantEmbedding::ExponentialRow row;
+    row.one_minus = static_cast<double>(t.one_minus[k]);
+    row.first = static_cast<double>(t.first[k]);
+    if (!t.second.empty()) row.second = static_cast<double>(t.second[k]);
+    return embedding->exponential_eigenvalue(row, q);
   }
 };
 
@@ -124,12 +121,7 @@ FilterDesigner::FilterDesigner(std::size_t n, std::size_t m, double dt_s, double
   d.r2c = Plan::r2c(m, d.window, d.spectrum, FFTW_ESTIMATE);
   d.taper.resize(n / 4);
   for (std::size_t j = 0; j < n / 4; ++j) d.taper[j] = tukey(j, n) / static_cast<double>(n);
-  const std::size_t p = layout.torus;
-  for (std::size_t q = 0; q < p; ++q) {
-    const double h = std::numbers::pi * static_cast<double>(q) / static_cast<double>(p);
-    d.sin2_half.push_back(4.0 * std::sin(h) * std::sin(h));
-    d.cos_half.push_back(std::cos(h));
-  }
+  d.embedding.emplace(layout.torus);
 }
 
 FilterDesigner::~FilterDesigner() = default;
@@ -163,20 +155,10 @@ void FilterDesigner::design(const SpectrumModel& model, int component, double u_
       const double a =
           coherence_decay_per_spacing(d.coherence, component, d.spacing_m,
                                       df * static_cast<double>(k), u_mean_ms, model.height_m);
-      const bool independent = !(a < std::numeric_limits<double>::infinity());
-      const double rho = independent ? 0.0 : std::exp(-a);
-      t.one_minus[k] = independent ? 1.0f : static_cast<float>(-std::expm1(-a));
-      if (p % 2 == 0) {
-        t.first[k] =
-            independent ? 1.0f : static_cast<float>(-std::expm1(-a * static_cast<double>(p / 2)));
-      } else {
-        const double k1 = static_cast<double>((p + 1) / 2);
-        t.first[k] =
-            independent
-                ? 1.0f
-                : static_cast<float>(-std::expm1(-a * k1) - rho * std::expm1(-a * (k1 - 1.0)));
-        t.second[k] = independent ? 0.0f : static_cast<float>(2.0 * std::exp(-a * k1));
-      }
+      const CirculantEmbedding::ExponentialRow row = d.embedding->exponential_row(a);
+      t.one_minus[k] = static_cast<float>(row.one_minus);
+      t.first[k] = static_cast<float>(row.first);
+      if (p % 2 == 1) t.second[k] = static_cast<float>(row.second);
     }
     d.stats.rows += bins_n;
     out.terms.push_back(std::move(t));

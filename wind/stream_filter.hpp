@@ -32,11 +32,9 @@
 namespace windlog::wind::detail {
 
 // One model's share of a coherent bank, on the design grid (N/2 + 1 bins): its high-band gain
-// sqrt(S / (2 dt)) w_H, and per bin the parts of lambda_n(q) that do not depend on q
-// (CirculantEmbedding::exponential_eigenvalues' closed form, split at q): 1 - rho, and for an
-// even torus 1 - rho^(P/2); for an odd one (1 - rho^K+1) + rho (1 - rho^K) and 2 rho^(K+1),
-// K = (P - 1)/2. Float, like the field's tables (the stream's output is float); the
-// differences 1 - x are computed with expm1 before rounding, so they keep their precision.
+// sqrt(S / (2 dt)) w_H, and per bin the q-independent part of lambda_n(q)
+// (CirculantEmbedding::ExponentialRow). Float, like the field's tables (the stream's output is
+// float); the parts are differences taken with expm1 before rounding, so they keep precision.
 struct CoherentTerm {
   double weight = 1.0;
   std::vector<float> gain, one_minus, first, second;
