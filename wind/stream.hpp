@@ -114,6 +114,8 @@ class StreamGenerator {
  private:
   struct Impl;
   explicit StreamGenerator(std::unique_ptr<Impl> impl);
+  // create()'s rules on the configuration alone (wind/stream_config.cpp).
+  static Expected<void, SynthesisError> check(const Config& config);
   std::unique_ptr<Impl> impl_;
 };
 
