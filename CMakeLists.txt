@@ -36,6 +36,7 @@ endif()
 
 add_subdirectory(common)
 add_subdirectory(wind)
+add_subdirectory(boxfile)
 add_subdirectory(drivers)
 add_subdirectory(store)
 add_subdirectory(protocol)

@@ -21,6 +21,8 @@ endforeach()
 # The store benchmark measures the recording database on `windlog import/export`'s
 # code paths.
 target_link_libraries(bench_store PRIVATE windlog_store)
+# The box benchmark includes writing the .bts, as TurbSim's time does.
+target_link_libraries(bench_box PRIVATE windlog_boxfile)
 
 add_subdirectory(loadgen)
 

@@ -58,6 +58,35 @@ struct ValidateCommandOptions {
 };
 int run_validate(const ValidateCommandOptions& opt);
 
+// windlog box: a turbulence box for other tools (cli/cmd_box.cpp, docs/boxes.md). Unset
+// geometry takes the format's defaults (docs/boxes.md).
+struct BoxCommandOptions {
+  std::string db;
+  std::optional<std::string> grid;     // "NYxNZ" (texture: "NYxNX")
+  std::optional<std::string> spacing;  // "DYxDZ" or "D", m
+  std::optional<double> hub_height_m;
+  std::optional<double> duration_s;
+  std::optional<double> dt_s;
+  std::string model;                    // "iec-kaimal", or empty with --session
+  std::string iec_class = "B";          // A | B | C
+  std::optional<double> hub_speed_ms;   // iec-kaimal: default 15 m/s
+  std::optional<std::int64_t> session;  // the session's fit instead of --model
+  std::optional<std::int64_t> fit_id;   // default: the session's last fit
+  std::string coherence = "iec";        // u: iec | davenport | none
+  std::string coherence_vw = "same";    // v and w: same (as u) | none (TurbSim's IECKAI)
+  std::string profile = "power";        // power | log
+  std::optional<double> alpha;          // power law exponent (default 0.2, session: the site's)
+  std::optional<double> roughness_m;    // log law z0 (default 0.03, session: the site's)
+  std::uint64_t seed = 1;
+  bool constrain_low_band = false;  // --session only
+  double cutoff_hz = 0.01;          // the low band's cut-off
+  std::string format;               // bts | hawc2 | texture
+  std::string out;
+  std::optional<std::string> read;  // --read FILE.bts: print its header and statistics
+  bool json = false;
+};
+int run_box(const BoxCommandOptions& opt);
+
 // ---- section: store --------------------------------------------------------------------------
 // The recorded-sessions subcommands (docs/cli.md). db is --db, else $WINDLOG_DB, else
 // kDefaultDbPath. Listings print a table, or JSON with --json.

@@ -244,6 +244,40 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--out", synth.out, "Output CSV, or - for stdout")->required();
   synth_cmd->callback([&] { rc = run_synth(synth); });
 
+  BoxCommandOptions box;
+  auto* box_cmd =
+      app.add_subcommand("box", "Write a turbulence box (u, v, w on a grid) for other tools");
+  box_cmd->add_option("--grid", box.grid, "NYxNZ points (texture: NYxNX); default 31x31");
+  box_cmd->add_option("--spacing", box.spacing, "DYxDZ or D, m; default 5");
+  box_cmd->add_option("--hub-height", box.hub_height_m, "hub height Z, m; default 90");
+  box_cmd->add_option("--duration", box.duration_s, "seconds; default 630");
+  box_cmd->add_option("--dt", box.dt_s, "time step, s; default 0.05");
+  box_cmd->add_option("--model", box.model, "iec-kaimal (or --session)");
+  box_cmd->add_option("--class", box.iec_class, "IEC turbulence class A, B or C")
+      ->capture_default_str();
+  box_cmd->add_option("--uhub", box.hub_speed_ms, "hub-height mean speed, m/s; default 15");
+  box_cmd->add_option("--session", box.session, "use this recorded session's fit");
+  box_cmd->add_option("--fit", box.fit_id, "the fit id (default: the session's last)");
+  add_db(box_cmd, box.db);
+  box_cmd->add_option("--coherence", box.coherence, "u coherence: iec, davenport or none")
+      ->capture_default_str();
+  box_cmd->add_option("--coherence-vw", box.coherence_vw, "v and w: same (as u) or none")
+      ->capture_default_str();
+  box_cmd->add_option("--profile", box.profile, "mean profile: power or log")
+      ->capture_default_str();
+  box_cmd->add_option("--alpha", box.alpha, "power-law exponent (default 0.2; session: site's)");
+  box_cmd->add_option("--roughness", box.roughness_m,
+                      "log-law z0, m (default 0.03; session: site's)");
+  box_cmd->add_option("--seed", box.seed, "random seed")->capture_default_str();
+  box_cmd->add_flag("--constrain-low-band", box.constrain_low_band,
+                    "the hub's u below the cut-off follows the recorded series");
+  box_cmd->add_option("--cutoff", box.cutoff_hz, "low-band cut-off, Hz")->capture_default_str();
+  box_cmd->add_option("--format", box.format, "bts, hawc2 or texture");
+  box_cmd->add_option("--out", box.out, "output path (texture: a new directory)");
+  box_cmd->add_option("--read", box.read, "print a .bts file's header and statistics");
+  box_cmd->add_flag("--json", box.json, "with --read: JSON");
+  box_cmd->callback([&] { rc = run_box(box); });
+
   // ---- section: stream client ----------------------------------------------------------------
   SubscribeOptions subscribe;
   auto* subscribe_cmd = app.add_subcommand("subscribe", "Print frames of windlogd's live stream");

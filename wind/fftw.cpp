@@ -33,6 +33,15 @@ struct Planner<double> {
     return fftw_plan_many_r2r(1, &n, howmany, in, nullptr, howmany, 1, out, nullptr, howmany, 1,
                               &kind, flags);
   }
+  static fftw_plan c2c_strided(int n, int stride, int howmany, int dist, fftw_complex* in,
+                               fftw_complex* out, int sign, unsigned flags) {
+    return fftw_plan_many_dft(1, &n, howmany, in, nullptr, stride, dist, out, nullptr, stride, dist,
+                              sign, flags);
+  }
+  static fftw_plan redft00(int rank, const int* n, double* in, double* out, unsigned flags) {
+    const fftw_r2r_kind kinds[2] = {FFTW_REDFT00, FFTW_REDFT00};
+    return fftw_plan_r2r(rank, n, in, out, kinds, flags);
+  }
   static void destroy(fftw_plan p) { fftw_destroy_plan(p); }
 };
 
@@ -52,6 +61,15 @@ struct Planner<float> {
     const fftwf_r2r_kind kind = FFTW_HC2R;
     return fftwf_plan_many_r2r(1, &n, howmany, in, nullptr, howmany, 1, out, nullptr, howmany, 1,
                                &kind, flags);
+  }
+  static fftwf_plan c2c_strided(int n, int stride, int howmany, int dist, fftwf_complex* in,
+                                fftwf_complex* out, int sign, unsigned flags) {
+    return fftwf_plan_many_dft(1, &n, howmany, in, nullptr, stride, dist, out, nullptr, stride,
+                               dist, sign, flags);
+  }
+  static fftwf_plan redft00(int rank, const int* n, float* in, float* out, unsigned flags) {
+    const fftwf_r2r_kind kinds[2] = {FFTW_REDFT00, FFTW_REDFT00};
+    return fftwf_plan_r2r(rank, n, in, out, kinds, flags);
   }
   static void destroy(fftwf_plan p) { fftwf_destroy_plan(p); }
 };
@@ -84,6 +102,27 @@ FftwPlan<Real> FftwPlan<Real>::hc2r_columns(std::size_t n, std::size_t howmany, 
   const std::lock_guard lock(planner_mutex());
   return FftwPlan(
       Planner<Real>::hc2r_columns(static_cast<int>(n), static_cast<int>(howmany), in, out, flags));
+}
+
+template <class Real>
+FftwPlan<Real> FftwPlan<Real>::c2c_strided(std::size_t n, std::size_t stride, std::size_t howmany,
+                                           std::size_t dist, Complex* in, Complex* out, int sign,
+                                           unsigned flags) {
+  const std::lock_guard lock(planner_mutex());
+  return FftwPlan(Planner<Real>::c2c_strided(static_cast<int>(n), static_cast<int>(stride),
+                                             static_cast<int>(howmany), static_cast<int>(dist),
+                                             as_fftw(in), as_fftw(out), sign, flags));
+}
+
+template <class Real>
+FftwPlan<Real> FftwPlan<Real>::redft00_2d(std::size_t n1, std::size_t n2, Real* in, Real* out,
+                                          unsigned flags) {
+  const std::lock_guard lock(planner_mutex());
+  // FFTW's row-major dims: n2 rows of n1 (axis 1 fastest); a size-1 axis drops out of the rank.
+  int dims[2] = {static_cast<int>(n2), static_cast<int>(n1)};
+  if (n2 == 1) return FftwPlan(Planner<Real>::redft00(1, dims + 1, in, out, flags));
+  if (n1 == 1) return FftwPlan(Planner<Real>::redft00(1, dims, in, out, flags));
+  return FftwPlan(Planner<Real>::redft00(2, dims, in, out, flags));
 }
 
 template <class Real>

@@ -36,6 +36,7 @@ struct FftwApi<double> {
   static void execute_r2c(Plan p, double* in, Complex* out) { fftw_execute_dft_r2c(p, in, out); }
   static void execute_c2r(Plan p, Complex* in, double* out) { fftw_execute_dft_c2r(p, in, out); }
   static void execute_r2r(Plan p, double* in, double* out) { fftw_execute_r2r(p, in, out); }
+  static void execute_c2c(Plan p, Complex* in, Complex* out) { fftw_execute_dft(p, in, out); }
   static int alignment_of(double* p) { return fftw_alignment_of(p); }
 };
 
@@ -49,6 +50,7 @@ struct FftwApi<float> {
   static void execute_r2c(Plan p, float* in, Complex* out) { fftwf_execute_dft_r2c(p, in, out); }
   static void execute_c2r(Plan p, Complex* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
   static void execute_r2r(Plan p, float* in, float* out) { fftwf_execute_r2r(p, in, out); }
+  static void execute_c2c(Plan p, Complex* in, Complex* out) { fftwf_execute_dft(p, in, out); }
   static int alignment_of(float* p) { return fftwf_alignment_of(p); }
 };
 
@@ -125,6 +127,15 @@ class FftwPlan {
   static FftwPlan hc2r_columns(std::size_t n, std::size_t howmany, Real* in, Real* out,
                                unsigned flags);
 
+  // `howmany` complex transforms of n points, element j of transform t at in[t dist + j stride]
+  // (the same layout out), sign as c2c_batch; execute_c2c() runs it on other arrays.
+  static FftwPlan c2c_strided(std::size_t n, std::size_t stride, std::size_t howmany,
+                              std::size_t dist, Complex* in, Complex* out, int sign,
+                              unsigned flags);
+  // The 2-D DCT-I (FFTW_REDFT00 on both axes, unnormalised) of an n2 x n1 row-major array, axis 1
+  // fastest; an axis of 1 point is left as it is (n1, n2 >= 1, not both 1; an axis > 1 needs 2+).
+  static FftwPlan redft00_2d(std::size_t n1, std::size_t n2, Real* in, Real* out, unsigned flags);
+
   FftwPlan() = default;
   ~FftwPlan() { reset(); }
   FftwPlan(FftwPlan&& o) noexcept : plan_(std::exchange(o.plan_, nullptr)) {}
@@ -141,6 +152,9 @@ class FftwPlan {
   void execute_r2c(Real* in, Complex* out) const { Api::execute_r2c(plan_, in, as_fftw(out)); }
   void execute_c2r(Complex* in, Real* out) const { Api::execute_c2r(plan_, as_fftw(in), out); }
   void execute_r2r(Real* in, Real* out) const { Api::execute_r2r(plan_, in, out); }  // hc2r_columns
+  void execute_c2c(Complex* in, Complex* out) const {
+    Api::execute_c2c(plan_, as_fftw(in), as_fftw(out));
+  }
 
   // fftw_alignment_of(p): execute_r2c/execute_c2r need the planned buffers' value.
   static int alignment_of(Real* p) { return Api::alignment_of(p); }
