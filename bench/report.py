@@ -2,7 +2,7 @@
 """Assemble one scripts/bench run into one table and bench/results.json.
 
 Usage: report.py RUN_DIR OUT_JSON. RUN_DIR holds what scripts/bench wrote: Google Benchmark JSON
-(refit1024.json, refit_windows.json, field.json, store.json), the baselines' JSON
+(refit1024.json, refit_windows.json, field.json, box.json, store.json), the baselines' JSON
 (baseline_refit.json, baseline_refit_2point.json, baseline_field.json, baseline_veers.json),
 fftwf_wisdom.txt (the FFTW plans bench_field ran with), loadgen.json and machine.json. Missing
 parts are reported as "not run" rather than failing the whole report.
@@ -16,6 +16,8 @@ import json
 import math
 import os
 import sys
+
+import report_box
 
 
 def load(run_dir, name):
@@ -324,6 +326,7 @@ def main():
     table = Table()
     refit(run_dir, table, res)
     field(run_dir, table, res)
+    report_box.box(run_dir, table, res, load, gb_median, status)
     store(run_dir, table, res)
     stream(run_dir, table, res)
     stream(run_dir, table, res, "loadgen_rt.json", "stream-rt", footprint=False)

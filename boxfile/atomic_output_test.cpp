@@ -1,59 +1,23 @@
 #include "boxfile/atomic_output.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
+
+#include "boxfile/test_support.hpp"
 
 namespace windlog::boxfile {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh directory under the system's temporary directory, removed at scope end.
-class ScratchDir {
- public:
-  ScratchDir() {
-    static int n = 0;
-    path_ = fs::temp_directory_path() /
-            ("windlog-boxfile-atomic-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::set<std::string> entries() const {
-    std::set<std::string> out;
-    for (const auto& e : fs::directory_iterator(path_)) out.insert(e.path().filename().string());
-    return out;
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void spit(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
+using testing::limit_file_size;
+using testing::read_bytes;
+using testing::ScratchDir;
+using testing::write_bytes;
 
 TEST(AtomicOutput, TemporaryIsAHiddenSiblingWithPidAndCounter) {
   const std::string pid = std::to_string(::getpid());
@@ -80,28 +44,28 @@ TEST(AtomicOutput, TemporaryIsAHiddenSiblingWithPidAndCounter) {
 }
 
 TEST(AtomicOutput, CommittedWriteReplacesAnExistingFile) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   const std::string path = dir.file("box.bts");
-  spit(path, "old content");
+  write_bytes(path, "old content");
   {
     AtomicOutput out;
     auto file = out.create(path);
     ASSERT_TRUE(file) << file.error().message;
     ASSERT_TRUE((*file)->write("new "));
     ASSERT_TRUE((*file)->write(std::string(3 << 20, 'x')));  // larger than the buffer
-    EXPECT_EQ(slurp(path), "old content");                   // untouched until commit
+    EXPECT_EQ(read_bytes(path), "old content");              // untouched until commit
     EXPECT_EQ(dir.entries().size(), 2u);                     // the file and its temporary
     EXPECT_EQ(fs::path((*file)->temp_path()).parent_path(), fs::path(path).parent_path());
     auto done = out.commit();
     ASSERT_TRUE(done) << done.error().message;
     EXPECT_TRUE(out.committed());
   }
-  EXPECT_EQ(slurp(path), "new " + std::string(3 << 20, 'x'));
+  EXPECT_EQ(read_bytes(path), "new " + std::string(3 << 20, 'x'));
   EXPECT_EQ(dir.entries(), std::set<std::string>{"box.bts"});
 }
 
 TEST(AtomicOutput, DurableCommitSyncsAndRenames) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   AtomicOptions options;
   options.durable = true;
   options.buffer_bytes = 4;  // every write larger than the buffer
@@ -114,14 +78,14 @@ TEST(AtomicOutput, DurableCommitSyncsAndRenames) {
   }
   auto done = out.commit();
   ASSERT_TRUE(done) << done.error().message;
-  EXPECT_EQ(slurp(dir.file("a.bin")), "abcdefgh");
-  EXPECT_EQ(slurp(dir.file("b.bin")), "abcdefgh");
+  EXPECT_EQ(read_bytes(dir.file("a.bin")), "abcdefgh");
+  EXPECT_EQ(read_bytes(dir.file("b.bin")), "abcdefgh");
   EXPECT_EQ(dir.entries(), (std::set<std::string>{"a.bin", "b.bin"}));
 }
 
 TEST(AtomicOutput, DestroyedWithoutCommitLeavesNothingAndKeepsTheOldFile) {
-  ScratchDir dir;
-  spit(dir.file("a.bin"), "keep me");
+  ScratchDir dir("atomic");
+  write_bytes(dir.file("a.bin"), "keep me");
   {
     AtomicOutput out;
     for (const char* name : {"a.bin", "b.bin"}) {
@@ -131,12 +95,12 @@ TEST(AtomicOutput, DestroyedWithoutCommitLeavesNothingAndKeepsTheOldFile) {
     }
   }
   EXPECT_EQ(dir.entries(), std::set<std::string>{"a.bin"});
-  EXPECT_EQ(slurp(dir.file("a.bin")), "keep me");
+  EXPECT_EQ(read_bytes(dir.file("a.bin")), "keep me");
 }
 
 TEST(AtomicOutput, AFailedMemberLeavesNoneOfTheSet) {
-  ScratchDir dir;
-  spit(dir.file("plain"), "a regular file, not a directory");
+  ScratchDir dir("atomic");
+  write_bytes(dir.file("plain"), "a regular file, not a directory");
   {
     AtomicOutput out;
     auto a = out.create(dir.file("a.bin"));
@@ -153,7 +117,7 @@ TEST(AtomicOutput, AFailedMemberLeavesNoneOfTheSet) {
 }
 
 TEST(AtomicOutput, CommitOverADirectoryFailsBeforeAnyRename) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   fs::create_directory(dir.file("b.bin"));
   AtomicOutput out;
   for (const char* name : {"a.bin", "b.bin"}) {
@@ -171,7 +135,7 @@ TEST(AtomicOutput, CommitOverADirectoryFailsBeforeAnyRename) {
 }
 
 TEST(AtomicOutput, RefusesTheSamePathTwiceAndANameless) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   AtomicOutput out;
   ASSERT_TRUE(out.create(dir.file("a")));
   auto again = out.create(dir.file("a"));
@@ -185,9 +149,7 @@ TEST(AtomicOutput, RefusesTheSamePathTwiceAndANameless) {
 // The child of the death test below: 0 if the refused write is reported with its cause and
 // nothing is left in the directory.
 int write_past_the_size_limit(const ScratchDir& dir) {
-  std::signal(SIGXFSZ, SIG_IGN);
-  const rlimit limit{64 << 10, 64 << 10};
-  ::setrlimit(RLIMIT_FSIZE, &limit);
+  limit_file_size(64 << 10);
   AtomicOutput out;
   auto file = out.create(dir.file("big.bin"));
   if (!file) return 2;
@@ -201,15 +163,15 @@ int write_past_the_size_limit(const ScratchDir& dir) {
 // nothing behind. In a forked child (the default "fast" death-test style), so that the limit
 // does not reach the other tests and the parent sees the same directory.
 TEST(AtomicOutputDeathTest, AWriteRefusedByTheOsLeavesNothing) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   EXPECT_EXIT(std::_Exit(write_past_the_size_limit(dir)), ::testing::ExitedWithCode(0), "");
   EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(AtomicOutput, WriteFileAtomically) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   ASSERT_TRUE(write_file_atomically(dir.file("t.json"), "{}\n"));
-  EXPECT_EQ(slurp(dir.file("t.json")), "{}\n");
+  EXPECT_EQ(read_bytes(dir.file("t.json")), "{}\n");
   auto missing = write_file_atomically(dir.file("no/such/dir/t.json"), "{}");
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("No such file or directory"), std::string::npos);
@@ -217,35 +179,35 @@ TEST(AtomicOutput, WriteFileAtomically) {
 }
 
 TEST(AtomicDirectory, BuildsUnderATemporaryNameAndRenamesIntoPlace) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   const std::string path = dir.file("tex");
   {
     auto d = AtomicDirectory::create(path);
     ASSERT_TRUE(d) << d.error().message;
-    spit(d->file("frame.png"), "png");
+    write_bytes(d->file("frame.png"), "png");
     EXPECT_FALSE(fs::exists(path));
     EXPECT_EQ(fs::path(d->temp_path()).parent_path(), fs::path(path).parent_path());
     ASSERT_TRUE(d->commit());
   }
-  EXPECT_EQ(slurp(dir.file("tex/frame.png")), "png");
+  EXPECT_EQ(read_bytes(dir.file("tex/frame.png")), "png");
   EXPECT_EQ(dir.entries(), std::set<std::string>{"tex"});
 }
 
 TEST(AtomicDirectory, AbandonedRemovesEverything) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   {
     auto d = AtomicDirectory::create(dir.file("tex"));
     ASSERT_TRUE(d);
-    spit(d->file("frame.png"), "png");
+    write_bytes(d->file("frame.png"), "png");
     AtomicDirectory moved = std::move(*d);  // ownership moves; one removal
   }
   EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(AtomicDirectory, RefusesAnExistingPathAndAnUnusableParent) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   fs::create_directory(dir.file("tex"));
-  spit(dir.file("plain"), "x");
+  write_bytes(dir.file("plain"), "x");
   struct Case {
     std::string path;
     BoxFileErrc code;
@@ -268,10 +230,10 @@ TEST(AtomicDirectory, RefusesAnExistingPathAndAnUnusableParent) {
 }
 
 TEST(AtomicDirectory, CommitDoesNotReplaceADirectoryThatAppeared) {
-  ScratchDir dir;
+  ScratchDir dir("atomic");
   auto d = AtomicDirectory::create(dir.file("tex"));
   ASSERT_TRUE(d);
-  spit(d->file("frame.png"), "png");
+  write_bytes(d->file("frame.png"), "png");
   fs::create_directory(dir.file("tex"));  // someone else's, empty
   auto done = d->commit();
   ASSERT_FALSE(done);

@@ -1,54 +1,25 @@
 #include "boxfile/bts.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <random>
-#include <sstream>
 #include <string>
+#include <vector>
+
+#include "boxfile/test_support.hpp"
 
 namespace windlog::boxfile {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::fill_normal;
+using testing::read_bytes;
+using testing::ScratchDir;
+using testing::write_bytes;
 using wind::Box;
 using wind::BoxPlane;
-
-class ScratchDir {
- public:
-  ScratchDir() {
-    static int n = 0;
-    path_ = fs::temp_directory_path() /
-            ("windlog-boxfile-bts-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void spit(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
 
 template <class T>
 T field(const std::string& bytes, std::size_t offset) {
@@ -74,23 +45,16 @@ Box random_box(std::size_t ny, std::size_t nz, std::size_t nt, unsigned seed) {
   box.periodic_time = false;
   for (std::size_t iz = 0; iz < nz; ++iz)
     box.mean_u_ms[iz] = 11.4 * std::pow(box.height_m(iz) / 90.0, 0.2);
-  std::mt19937 rng(seed);
-  const double sigma[3] = {1.2, 0.9, 0.6};
-  for (int c = 0; c < 3; ++c) {
-    std::normal_distribution<float> normal(0.0f, static_cast<float>(sigma[c]));
-    for (std::size_t iz = 0; iz < nz; ++iz)
-      for (std::size_t iy = 0; iy < ny; ++iy)
-        for (std::size_t t = 0; t < nt; ++t) box.series(c, iy, iz)[t] = normal(rng);
-  }
+  fill_normal(box, seed, {1.2f, 0.9f, 0.6f});
   return box;
 }
 
 TEST(Bts, HeaderHasEveryFieldAtItsOffset) {
-  ScratchDir dir;
+  ScratchDir dir("bts");
   Box box = random_box(5, 4, 6, 1);
   auto written = write_bts(dir.file("a.bts"), box, {"hello"});
   ASSERT_TRUE(written) << written.error().message;
-  const std::string bytes = slurp(dir.file("a.bts"));
+  const std::string bytes = read_bytes(dir.file("a.bts"));
   ASSERT_EQ(bytes.size(), 70u + 5u + 6u * 5u * 4u * 6u);
   EXPECT_EQ(written->bytes, bytes.size());
   EXPECT_EQ(field<std::int16_t>(bytes, 0), 7);
@@ -117,11 +81,11 @@ TEST(Bts, HeaderHasEveryFieldAtItsOffset) {
 TEST(Bts, IdSaysWhetherTheBoxIsPeriodic) {
   const std::pair<bool, std::int16_t> cases[] = {{false, 7}, {true, 8}};
   for (const auto& [periodic, id] : cases) {
-    ScratchDir dir;
+    ScratchDir dir("bts");
     Box box = random_box(3, 3, 4, 2);
     box.periodic_time = periodic;
     ASSERT_TRUE(write_bts(dir.file("p.bts"), box));
-    EXPECT_EQ(field<std::int16_t>(slurp(dir.file("p.bts")), 0), id);
+    EXPECT_EQ(field<std::int16_t>(read_bytes(dir.file("p.bts")), 0), id);
     auto read = read_bts(dir.file("p.bts"));
     ASSERT_TRUE(read) << read.error().message;
     EXPECT_EQ(read->header.periodic(), periodic);
@@ -151,14 +115,14 @@ TEST(Bts, DataIsTimeThenZThenYThenComponent) {
           if (t + 1 == nt && iy == ny - 1 && iz == nz - 1) v = 65535.0;
           box.series(c, iy, iz)[t] = static_cast<float>(v - (c == 0 ? box.mean_u_ms[iz] : 0.0));
         }
-  ScratchDir dir;
+  ScratchDir dir("bts");
   auto written = write_bts(dir.file("order.bts"), box, {"xy"});
   ASSERT_TRUE(written) << written.error().message;
   for (const auto& s : written->header.scaling) {
     EXPECT_EQ(s.slope, 1.0f);
     EXPECT_EQ(s.offset, -32768.0f);
   }
-  const std::string bytes = slurp(dir.file("order.bts"));
+  const std::string bytes = read_bytes(dir.file("order.bts"));
   const auto at = [&](std::size_t t, std::size_t iz, std::size_t iy, int c) {
     const std::size_t offset =
         70 + 2 + ((t * nz + iz) * ny + iy) * 6 + 2 * static_cast<std::size_t>(c);
@@ -180,7 +144,7 @@ TEST(Bts, DataIsTimeThenZThenYThenComponent) {
 }
 
 TEST(Bts, RoundTripsWithinTheQuantisationStep) {
-  ScratchDir dir;
+  ScratchDir dir("bts");
   const Box box = random_box(7, 6, 300, 3);  // more steps than one write block
   auto written = write_bts(dir.file("r.bts"), box, {"round trip"});
   ASSERT_TRUE(written) << written.error().message;
@@ -221,11 +185,11 @@ TEST(Bts, RoundTripsWithinTheQuantisationStep) {
 }
 
 TEST(Bts, MinimumAndMaximumUseTheWholeInt16Range) {
-  ScratchDir dir;
+  ScratchDir dir("bts");
   const Box box = random_box(4, 5, 64, 4);
   auto written = write_bts(dir.file("m.bts"), box);
   ASSERT_TRUE(written);
-  const std::string bytes = slurp(dir.file("m.bts"));
+  const std::string bytes = read_bytes(dir.file("m.bts"));
   const std::size_t values = 4 * 5 * 64;
   for (int c = 0; c < 3; ++c) {
     int lo = 1 << 20, hi = -lo;
@@ -243,7 +207,7 @@ TEST(Bts, MinimumAndMaximumUseTheWholeInt16Range) {
 }
 
 TEST(Bts, ConstantComponentHasSlopeOne) {
-  ScratchDir dir;
+  ScratchDir dir("bts");
   Box box = random_box(3, 3, 8, 5);
   for (std::size_t iz = 0; iz < 3; ++iz)
     for (std::size_t iy = 0; iy < 3; ++iy)
@@ -275,10 +239,10 @@ TEST(Bts, QuantiseRoundsToNearestTiesAwayFromZeroAndClamps) {
 }
 
 TEST(Bts, ReadsPastTowerPointsAndCountsThem) {
-  ScratchDir dir;
+  ScratchDir dir("bts");
   const Box box = random_box(3, 2, 4, 6);
   ASSERT_TRUE(write_bts(dir.file("g.bts"), box, {"d"}));
-  const std::string grid = slurp(dir.file("g.bts"));
+  const std::string grid = read_bytes(dir.file("g.bts"));
   // The same grid with two tower points (3 int16 each) after every step's grid points.
   std::string with_tower = grid.substr(0, 71);
   set_field<std::int32_t>(with_tower, 10, 2);
@@ -287,7 +251,7 @@ TEST(Bts, ReadsPastTowerPointsAndCountsThem) {
     with_tower += grid.substr(71 + t * step_bytes, step_bytes);
     with_tower += std::string(12, '\x11');
   }
-  spit(dir.file("t.bts"), with_tower);
+  write_bytes(dir.file("t.bts"), with_tower);
   auto a = read_bts(dir.file("g.bts"));
   auto b = read_bts(dir.file("t.bts"));
   ASSERT_TRUE(a) << a.error().message;
@@ -301,9 +265,9 @@ TEST(Bts, ReadsPastTowerPointsAndCountsThem) {
 }
 
 TEST(Bts, ReaderErrorsNameTheCause) {
-  ScratchDir dir;
+  ScratchDir dir("bts");
   ASSERT_TRUE(write_bts(dir.file("good.bts"), random_box(3, 3, 4, 7), {"abc"}));
-  const std::string good = slurp(dir.file("good.bts"));
+  const std::string good = read_bytes(dir.file("good.bts"));
   struct Case {
     const char* name;
     std::string bytes;
@@ -328,7 +292,7 @@ TEST(Bts, ReaderErrorsNameTheCause) {
   };
   for (const auto& c : cases) {
     const std::string path = dir.file(std::string(c.name) + ".bts");
-    spit(path, c.bytes);
+    write_bytes(path, c.bytes);
     auto read = read_bts(path);
     ASSERT_FALSE(read) << c.name;
     EXPECT_EQ(read.error().code, c.code) << c.name;
@@ -343,7 +307,7 @@ TEST(Bts, ReaderErrorsNameTheCause) {
 }
 
 TEST(Bts, WriterRefusesBoxesTheFormatCannotHold) {
-  ScratchDir dir;
+  ScratchDir dir("bts");
   Box horizontal(BoxPlane::kHorizontal, 3, 3, 4, 2);
   horizontal.d1_m = horizontal.d2_m = horizontal.dt_s = 1.0;
   Box nan_box = random_box(3, 3, 4, 8);
@@ -368,7 +332,7 @@ TEST(Bts, WriterRefusesBoxesTheFormatCannotHold) {
     EXPECT_NE(written.error().message.find(c.cause), std::string::npos) << written.error().message;
     EXPECT_FALSE(fs::exists(dir.file("x.bts")));
   }
-  EXPECT_TRUE(fs::is_empty(dir.file("")));
+  EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
 TEST(Bts, DescriptionIsPrintableAsciiAndBounded) {
@@ -377,7 +341,7 @@ TEST(Bts, DescriptionIsPrintableAsciiAndBounded) {
 }
 
 TEST(Bts, SummaryJsonHasTheHeaderStatisticsAndHubPoint) {
-  ScratchDir dir;
+  ScratchDir dir("bts");
   const Box box = random_box(5, 5, 200, 9);  // hub at the middle row and column
   ASSERT_TRUE(write_bts(dir.file("s.bts"), box, {"summary"}));
   auto read = read_bts(dir.file("s.bts"));

@@ -1,63 +1,33 @@
 #include "boxfile/hawc2.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "boxfile/test_support.hpp"
 
 namespace windlog::boxfile {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::fill_normal;
+using testing::limit_file_size;
+using testing::read_bytes;
+using testing::ScratchDir;
+using testing::write_bytes;
 using wind::Box;
 using wind::BoxPlane;
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    static int n = 0;
-    path_ = fs::temp_directory_path() /
-            ("windlog-boxfile-hawc2-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::size_t count() const {
-    return static_cast<std::size_t>(
-        std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::vector<float> floats(const std::string& path) {
-  const std::string bytes = slurp(path);
+  const std::string bytes = read_bytes(path);
   std::vector<float> out(bytes.size() / 4);
   std::memcpy(out.data(), bytes.data(), out.size() * 4);
   return out;
@@ -73,17 +43,12 @@ Box random_box(unsigned seed) {
   box.hub_height_m = 80.0;
   box.z_bottom_m = 74.0;  // rows at 74, 77, 80, 83: centre 78.5, hub on row 2
   for (std::size_t iz = 0; iz < 4; ++iz) box.mean_u_ms[iz] = 10.0 + 0.1 * static_cast<double>(iz);
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  for (int c = 0; c < 3; ++c)
-    for (std::size_t iz = 0; iz < 4; ++iz)
-      for (std::size_t iy = 0; iy < 5; ++iy)
-        for (std::size_t t = 0; t < 300; ++t) box.series(c, iy, iz)[t] = normal(rng);
+  fill_normal(box, seed);
   return box;
 }
 
 TEST(Hawc2, FilesAreNxNyNzFloatsXThenYReversedThenZ) {
-  ScratchDir dir;
+  ScratchDir dir("hawc2");
   const Box box = random_box(1);
   auto written = write_hawc2(dir.file("box"), box);
   ASSERT_TRUE(written) << written.error().message;
@@ -110,11 +75,11 @@ TEST(Hawc2, FilesAreNxNyNzFloatsXThenYReversedThenZ) {
 }
 
 TEST(Hawc2, JsonHasTheDimensionsSpacingsAndNames) {
-  ScratchDir dir;
+  ScratchDir dir("hawc2");
   const Box box = random_box(2);
   auto written = write_hawc2(dir.file("turb"), box, {0.14, 0.03});
   ASSERT_TRUE(written) << written.error().message;
-  const auto j = nlohmann::json::parse(slurp(dir.file("turb_hawc2.json")));
+  const auto j = nlohmann::json::parse(read_bytes(dir.file("turb_hawc2.json")));
   EXPECT_EQ(j["nx"], 300);
   EXPECT_EQ(j["ny"], 5);
   EXPECT_EQ(j["nz"], 4);
@@ -139,9 +104,9 @@ TEST(Hawc2, JsonHasTheDimensionsSpacingsAndNames) {
 }
 
 TEST(Hawc2, HtcBlockNamesTheFilesAndTheBoxDimensions) {
-  ScratchDir dir;
+  ScratchDir dir("hawc2");
   ASSERT_TRUE(write_hawc2(dir.file("turb"), random_box(3)));
-  const std::string htc = slurp(dir.file("turb_hawc2.htc"));
+  const std::string htc = read_bytes(dir.file("turb_hawc2.htc"));
   for (const char* want : {"begin mann;", "filename_u ./turb_u.bin;", "filename_v ./turb_v.bin;",
                            "filename_w ./turb_w.bin;", "box_dim_u 300 1;", "box_dim_v 5 4;",
                            "box_dim_w 4 3;", "dont_scale 1;", "end mann;"})
@@ -149,11 +114,11 @@ TEST(Hawc2, HtcBlockNamesTheFilesAndTheBoxDimensions) {
 }
 
 TEST(Hawc2, InflowWindLinesAreInTheOrderInflowWindReadsThem) {
-  ScratchDir dir;
+  ScratchDir dir("hawc2");
   auto written = write_hawc2(dir.file("turb"), random_box(4), {0.14, 0.03});
   ASSERT_TRUE(written);
   // Value first, then the key, as InflowWind's input files have them.
-  std::istringstream in(slurp(dir.file("turb_inflowwind.dat")));
+  std::istringstream in(read_bytes(dir.file("turb_inflowwind.dat")));
   std::vector<std::string> keys;
   std::map<std::string, std::string> values;
   for (std::string line; std::getline(in, line);) {
@@ -190,7 +155,7 @@ TEST(Hawc2, InflowWindLinesAreInTheOrderInflowWindReadsThem) {
 }
 
 TEST(Hawc2, ReadsBackExactly) {
-  ScratchDir dir;
+  ScratchDir dir("hawc2");
   Box box = random_box(5);
   box.periodic_time = false;
   ASSERT_TRUE(write_hawc2(dir.file("b"), box));
@@ -209,8 +174,8 @@ TEST(Hawc2, ReadsBackExactly) {
 }
 
 TEST(Hawc2, RefusesWhatTheFormatCannotHoldAndLeavesNothing) {
-  ScratchDir dir;
-  std::ofstream(dir.file("plain")) << "a regular file";
+  ScratchDir dir("hawc2");
+  write_bytes(dir.file("plain"), "a regular file");
   Box no_speed = random_box(6);
   no_speed.hub_speed_ms = 0.0;
   Box nan_box = random_box(6);
@@ -242,11 +207,9 @@ TEST(Hawc2, RefusesWhatTheFormatCannotHoldAndLeavesNothing) {
 
 // The child of the death test below: 0 if the write fails with its cause, leaving no file.
 int write_past_the_size_limit(const ScratchDir& dir) {
-  std::signal(SIGXFSZ, SIG_IGN);
   // Each binary is 24000 bytes, buffered until commit(): the refusal comes when the first one
   // is flushed there, after all six temporaries exist.
-  const rlimit limit{8 << 10, 8 << 10};
-  ::setrlimit(RLIMIT_FSIZE, &limit);
+  limit_file_size(8 << 10);
   auto written = write_hawc2(dir.file("big"), random_box(7));
   const bool said_why =
       !written && written.error().message.find("File too large") != std::string::npos;
@@ -254,7 +217,7 @@ int write_past_the_size_limit(const ScratchDir& dir) {
 }
 
 TEST(Hawc2DeathTest, AFailedFileLeavesNoneOfTheSet) {
-  ScratchDir dir;
+  ScratchDir dir("hawc2");
   EXPECT_EXIT(std::_Exit(write_past_the_size_limit(dir)), ::testing::ExitedWithCode(0), "");
   EXPECT_EQ(dir.count(), 0u);
 }

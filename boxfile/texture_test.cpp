@@ -2,60 +2,27 @@
 
 #include <gtest/gtest.h>
 #include <png.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <csignal>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
-#include <sstream>
 #include <string>
+
+#include "boxfile/test_support.hpp"
 
 namespace windlog::boxfile {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::fill_normal;
+using testing::limit_file_size;
+using testing::read_bytes;
+using testing::ScratchDir;
+using testing::write_bytes;
 using wind::Box;
 using wind::BoxPlane;
-
-class ScratchDir {
- public:
-  ScratchDir() {
-    static int n = 0;
-    path_ = fs::temp_directory_path() /
-            ("windlog-boxfile-texture-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::set<std::string> entries(const std::string& sub = "") const {
-    std::set<std::string> out;
-    for (const auto& e : fs::directory_iterator(path_ / sub))
-      out.insert(e.path().filename().string());
-    return out;
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A horizontal box: n1 = 6 rows of y, n2 = 8 columns of x, 3 frames; u about a 7.5 m/s mean.
 Box random_box(std::size_t n1 = 6, std::size_t n2 = 8, std::size_t nt = 3, unsigned seed = 1) {
@@ -66,12 +33,7 @@ Box random_box(std::size_t n1 = 6, std::size_t n2 = 8, std::size_t nt = 3, unsig
   box.hub_height_m = 10.0;
   box.hub_speed_ms = 7.5;
   box.mean_u_ms.assign(n2, 7.5);
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  for (int c = 0; c < 2; ++c)
-    for (std::size_t i2 = 0; i2 < n2; ++i2)
-      for (std::size_t i1 = 0; i1 < n1; ++i1)
-        for (std::size_t t = 0; t < nt; ++t) box.series(c, i1, i2)[t] = normal(rng);
+  fill_normal(box, seed);
   return box;
 }
 
@@ -84,7 +46,7 @@ TEST(Texture, FrameNamesHaveAtLeastFiveDigits) {
 }
 
 TEST(Texture, WritesSixteenBitGrayAlphaFramesAndTheSidecar) {
-  ScratchDir dir;
+  ScratchDir dir("texture");
   auto written = write_texture(dir.file("tex"), random_box());
   ASSERT_TRUE(written) << written.error().message;
   EXPECT_EQ(dir.entries(), std::set<std::string>{"tex"});  // no temporary sibling left
@@ -105,10 +67,10 @@ TEST(Texture, WritesSixteenBitGrayAlphaFramesAndTheSidecar) {
 }
 
 TEST(Texture, SidecarDescribesScalesSpacingsAndPeriods) {
-  ScratchDir dir;
+  ScratchDir dir("texture");
   auto written = write_texture(dir.file("tex"), random_box());
   ASSERT_TRUE(written) << written.error().message;
-  const auto j = nlohmann::json::parse(slurp(dir.file("tex/texture.json")));
+  const auto j = nlohmann::json::parse(read_bytes(dir.file("tex/texture.json")));
   EXPECT_EQ(j["format"], "windlog-wind-texture");
   EXPECT_EQ(j["version"], 1);
   EXPECT_EQ(j["frames"]["count"], 3);
@@ -139,13 +101,13 @@ TEST(Texture, SidecarDescribesScalesSpacingsAndPeriods) {
 // Every texel decodes, with the sidecar's scale and offset, to the box value at row
 // r = y index n1 - 1 - r and column i = x index i, within half a quantisation step.
 TEST(Texture, DecodesToTheBoxWithYUpAndXRight) {
-  ScratchDir dir;
+  ScratchDir dir("texture");
   const std::size_t n1 = 6, n2 = 8, nt = 3;
   Box box = random_box(n1, n2, nt, 2);
   box.series(0, n1 - 1, 0)[0] = 9.0f;   // u's maximum: top-left texel of frame 0
   box.series(0, 0, n2 - 1)[1] = -9.0f;  // u's minimum: bottom-right texel of frame 1
   ASSERT_TRUE(write_texture(dir.file("tex"), box));
-  const auto j = nlohmann::json::parse(slurp(dir.file("tex/texture.json")));
+  const auto j = nlohmann::json::parse(read_bytes(dir.file("tex/texture.json")));
   double offset[2], scale[2];
   for (int c = 0; c < 2; ++c) {
     offset[c] = j["channels"][c]["offset_ms"].get<double>();
@@ -176,7 +138,7 @@ TEST(Texture, DecodesToTheBoxWithYUpAndXRight) {
 }
 
 TEST(Texture, FlatChannelHasScaleOne) {
-  ScratchDir dir;
+  ScratchDir dir("texture");
   Box box = random_box();
   for (std::size_t i2 = 0; i2 < box.n2; ++i2)
     for (std::size_t i1 = 0; i1 < box.n1; ++i1)
@@ -191,9 +153,9 @@ TEST(Texture, FlatChannelHasScaleOne) {
 }
 
 TEST(Texture, RefusesAnExistingDirectoryAndLeavesItAlone) {
-  ScratchDir dir;
+  ScratchDir dir("texture");
   fs::create_directory(dir.file("tex"));
-  std::ofstream(dir.file("tex/mine.txt")) << "keep";
+  write_bytes(dir.file("tex/mine.txt"), "keep");
   auto written = write_texture(dir.file("tex"), random_box());
   ASSERT_FALSE(written);
   EXPECT_EQ(written.error().code, BoxFileErrc::kExists);
@@ -204,8 +166,8 @@ TEST(Texture, RefusesAnExistingDirectoryAndLeavesItAlone) {
 }
 
 TEST(Texture, UnwritableParentLeavesNothing) {
-  ScratchDir dir;
-  std::ofstream(dir.file("plain")) << "a regular file, so even root cannot make a child";
+  ScratchDir dir("texture");
+  write_bytes(dir.file("plain"), "a regular file, so even root cannot make a child");
   auto written = write_texture(dir.file("plain/tex"), random_box());
   ASSERT_FALSE(written);
   EXPECT_EQ(written.error().code, BoxFileErrc::kIo);
@@ -215,7 +177,7 @@ TEST(Texture, UnwritableParentLeavesNothing) {
 }
 
 TEST(Texture, RefusesBoxesThatAreNotTextures) {
-  ScratchDir dir;
+  ScratchDir dir("texture");
   Box vertical(BoxPlane::kVertical, 4, 4, 4, 3);
   vertical.d1_m = vertical.d2_m = vertical.dt_s = 1.0;
   Box one(BoxPlane::kHorizontal, 4, 4, 4, 1);
@@ -240,8 +202,8 @@ TEST(Texture, RefusesBoxesThatAreNotTextures) {
 }
 
 TEST(Texture, ReadingANonPngSaysSo) {
-  ScratchDir dir;
-  std::ofstream(dir.file("x.png")) << "not a png at all";
+  ScratchDir dir("texture");
+  write_bytes(dir.file("x.png"), "not a png at all");
   auto frame = read_texture_frame(dir.file("x.png"));
   ASSERT_FALSE(frame);
   EXPECT_EQ(frame.error().code, BoxFileErrc::kFormat);
@@ -251,9 +213,7 @@ TEST(Texture, ReadingANonPngSaysSo) {
 // The child of the death test below: 0 if a frame refused half way through the sequence (the
 // file size limit) is reported with its cause and no directory or temporary is left.
 int write_past_the_size_limit(const ScratchDir& dir) {
-  std::signal(SIGXFSZ, SIG_IGN);
-  const rlimit limit{4 << 10, 4 << 10};  // a 64 x 64 noise frame is about 16 KiB
-  ::setrlimit(RLIMIT_FSIZE, &limit);
+  limit_file_size(4 << 10);  // a 64 x 64 noise frame is about 16 KiB
   auto written = write_texture(dir.file("tex"), random_box(64, 64, 4, 3));
   const bool said_why = !written && written.error().code == BoxFileErrc::kIo &&
                         written.error().message.find("frame_00000.png") != std::string::npos &&
@@ -262,7 +222,7 @@ int write_past_the_size_limit(const ScratchDir& dir) {
 }
 
 TEST(TextureDeathTest, AFrameRefusedByTheOsLeavesNothing) {
-  ScratchDir dir;
+  ScratchDir dir("texture");
   EXPECT_EXIT(std::_Exit(write_past_the_size_limit(dir)), ::testing::ExitedWithCode(0), "");
   EXPECT_TRUE(dir.entries().empty());
 }

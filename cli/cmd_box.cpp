@@ -129,7 +129,21 @@ int run_read(const BoxCommandOptions& opt) {
     print_json(j);
     return kExitOk;
   }
-  std::printf("%s\n", j.dump(2).c_str());
+  const auto& h = file->header;
+  std::printf("%s: TurbSim full field, ID %d (%s), %d x %d points (y x z) + %d tower, %d steps\n",
+              opt.read->c_str(), h.id, h.periodic() ? "periodic" : "not periodic", h.ny, h.nz,
+              h.n_tower, h.nt);
+  std::printf("dy %g m, dz %g m, dt %g s, U_hub %g m/s at %g m, bottom row at %g m\n",
+              static_cast<double>(h.dy_m), static_cast<double>(h.dz_m), static_cast<double>(h.dt_s),
+              static_cast<double>(h.u_hub_ms), static_cast<double>(h.z_hub_m),
+              static_cast<double>(h.z_bottom_m));
+  std::printf("description: %s\n", h.description.c_str());
+  std::printf("%-9s %10s %10s %10s %10s\n", "component", "mean", "sigma", "min", "max");
+  for (const char* c : {"u", "v", "w"}) {
+    const auto& st = j["statistics"][c];
+    std::printf("%-9s %10.4f %10.4f %10.4f %10.4f\n", c, st["mean"].get<double>(),
+                st["sigma"].get<double>(), st["min"].get<double>(), st["max"].get<double>());
+  }
   return kExitOk;
 }
 
