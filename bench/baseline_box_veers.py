@@ -380,63 +380,6 @@ def run_benchmark(args):
     return res
 
 
-def check(args):
-    """The baseline's own output on 5x5, nt 4096, pooled over args.check_boxes boxes."""
-    n, nt = 5, 4096
-    dtypes = ("float32", "float64") if args.dtype == "auto" else (args.dtype,)
-    choleskys = ("lapack", "numpy") if args.cholesky == "auto" else (args.cholesky,)
-    rng = np.random.default_rng(2)
-    res = {"tool": "baseline_box_veers.py --check", "grid": f"{n}x{n}", "nt": nt,
-           "boxes": args.check_boxes, "band_hz": list(CHECK_BAND_HZ),
-           "separation_m": SPACING_M, "results": {}}
-    passed = True
-    for dtype, chol in [(d, c) for d in dtypes for c in choleskys]:
-        box = Box(n, nt, dtype, chol)
-        band = (box.freq >= CHECK_BAND_HZ[0]) & (box.freq <= CHECK_BAND_HZ[1])
-        var = np.zeros(3)
-        cross, pa, pb = 0.0, 0.0, 0.0
-        means = []
-        for _ in range(args.check_boxes):
-            series = box.make(rng)
-            means.append(float(np.mean(series[0][box.points // 2])))
-            for c in range(3):
-                var[c] += float(np.mean(np.var(series[c], axis=1)))
-            x = scipy.fft.rfft(series[0] - series[0].mean(axis=1, keepdims=True), axis=1,
-                               workers=1)[:, band].reshape(n, n, -1)  # [iz, iy, bin]
-            for a, b in ((x[:, :-1], x[:, 1:]), (x[:-1, :], x[1:, :])):  # y and z neighbours
-                cross += float(np.sum(a * np.conj(b)).real)
-                pa += float(np.sum(np.abs(a) ** 2))
-                pb += float(np.sum(np.abs(b) ** 2))
-        sigma = np.sqrt(var / args.check_boxes)
-        model = np.array([math.sqrt(float(np.sum(box.amp[c][1]))) for c in range(3)])
-        coh_sample = cross / math.sqrt(pa * pb)
-        s_band = box.amp[0][1][band]
-        coh = np.exp(-COH_A * np.sqrt((box.freq[band] * SPACING_M / U_HUB_MS) ** 2 +
-                                      (COH_B * SPACING_M) ** 2))
-        coh_model = float(np.sum(s_band * coh) / np.sum(s_band))
-        ratio = sigma / model
-        ok_sigma = bool(np.all(np.abs(ratio - 1.0) <= 0.10))
-        ok_coh = abs(coh_sample - coh_model) <= 0.05
-        ok_mean = abs(float(np.mean(means)) - U_HUB_MS) <= 0.05 * U_HUB_MS
-        ok = ok_sigma and ok_coh and ok_mean
-        passed = passed and ok
-        res["results"][f"{dtype}/{chol}"] = {
-            "sigma_ms": sigma.tolist(), "sigma_model_band_ms": model.tolist(),
-            "sigma_ratio": ratio.tolist(), "u_coherence_sample": coh_sample,
-            "u_coherence_model": coh_model, "hub_mean_ms": float(np.mean(means)),
-            "pass": ok}
-        log(f"check {dtype} {chol}: sigma u/v/w "
-            f"{sigma[0]:.3f}/{sigma[1]:.3f}/{sigma[2]:.3f} m/s vs "
-            f"model over band {model[0]:.3f}/{model[1]:.3f}/{model[2]:.3f} (ratios "
-            f"{ratio[0]:.3f}/{ratio[1]:.3f}/{ratio[2]:.3f}, within 10 %: {ok_sigma}); u "
-            f"co-coherence at {SPACING_M:g} m in {CHECK_BAND_HZ[0]}-{CHECK_BAND_HZ[1]} Hz "
-            f"{coh_sample:.3f} vs model {coh_model:.3f} (within 0.05: {ok_coh}); hub mean "
-            f"{np.mean(means):.3f} m/s: {'PASS' if ok else 'FAIL'}")
-    res["pass"] = passed
-    print("PASS" if passed else "FAIL", file=sys.stderr)
-    return res, passed
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repetitions", type=int, default=3)
@@ -456,7 +399,8 @@ def main():
     args = ap.parse_args()
     args.repetitions = max(3, args.repetitions)
     if args.check:
-        res, passed = check(args)
+        import baseline_box_veers_check  # noqa: E402 (only --check needs it)
+        res, passed = baseline_box_veers_check.check(args, sys.modules[__name__])
     else:
         res, passed = run_benchmark(args), True
     res["loadavg"] = open("/proc/loadavg", encoding="ascii").read().split()[:3]

@@ -10,15 +10,15 @@ a machine of this kind is quoted instead (QUOTED_TURBSIM_*), and the row says so
 # TurbSim v5, single precision, OpenBLAS, one thread, on a 2-core machine of this kind: the
 # 31 x 31, 5 m, 630 s at 0.05 s, IEC Kaimal class B case.
 QUOTED_TURBSIM_S = 113.0
-QUOTED_TURBSIM_RSS_MB = 302.0
+QUOTED_TURBSIM_RSS_MB = 302264 / 1024  # MiB
 TARGET_SPEEDUP = 20.0
 
 
 def box(run_dir, table, res, load, gb_median, status):
     doc = load(run_dir, "box.json")
-    full = gb_median(doc, "BM_Box31x31Bts")
-    gen = gb_median(doc, "BM_Box31x31Generate")
-    fft = gb_median(doc, "BM_BoxFftOnly31x31")
+    full = gb_median(doc, "BM_Box31x31Bts/real_time")
+    gen = gb_median(doc, "BM_Box31x31Generate/real_time")
+    fft = gb_median(doc, "BM_BoxFftOnly31x31/real_time")
     cli = load(run_dir, "box_cli.json") or {}
     ts = load(run_dir, "turbsim_box.json")
     veers = load(run_dir, "baseline_box_veers.json")
@@ -48,17 +48,21 @@ def box(run_dir, table, res, load, gb_median, status):
     if cli.get("max_rss_kb"):
         rss = cli["max_rss_kb"] / 1024
         out.update({"box_cli_wall_s": cli.get("wall_s"), "box_cli_rss_mb": rss})
-        table.add("box", "  windlog box peak RSS", f"{rss:.0f} MB",
-                  f"TurbSim {ref_rss:.0f} MB ({ref_src})")
+        table.add("box", "  windlog box peak RSS", f"{rss:.0f} MiB",
+                  f"TurbSim {ref_rss:.0f} MiB ({ref_src})")
     if veers:
         out["veers"] = {k: veers.get(k) for k in ("exponent", "extrapolated_31x31_s",
                                                    "extrapolated_31x31_s_per_freq", "grids",
                                                    "measured_31x31", "dtype", "cholesky")}
-        per = ", ".join(f"{g['grid']} {g['cpu_s_per_freq'] * 1e3:.2f} ms"
+        per = ", ".join(f"{g['grid']} {g['cpu_s_per_freq'] * 1e6:.0f} us"
                         for g in veers.get("grids", []))
         table.add("box", "Veers numpy, per frequency", per, "", "",
                   f"~N^{veers['exponent']:.2f}")
         table.add("box", "Veers numpy, 31x31 box (extrapolated)",
                   f"{veers['extrapolated_31x31_s']:.0f} s", f"ours {full['cpu_s']:.2f} s", "",
                   f"{veers['extrapolated_31x31_s'] / full['cpu_s']:.0f}x")
+        m = veers.get("measured_31x31")
+        if m:
+            table.add("box", "Veers numpy, 31x31 box (31x31 bins timed)", f"{m['box_s']:.0f} s",
+                      f"ours {full['cpu_s']:.2f} s", "", f"{m['box_s'] / full['cpu_s']:.0f}x")
     res["box"] = out
