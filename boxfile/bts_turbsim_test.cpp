@@ -54,7 +54,7 @@ TEST(BtsTurbSim, ValuesMatchAnIndependentDecode) {
       {63, 4, 5, 2, -0.930411923}, {17, 2, 3, 1, -0.698255287},
   };
   for (const auto& d : table) {
-    const double got = f->box.series(d.c, d.iy, d.iz)[d.t];
+    const auto got = static_cast<double>(f->box.series(d.c, d.iy, d.iz)[d.t]);
     // float32 slopes and offsets: agreement to float precision of the offset's magnitude.
     EXPECT_NEAR(got, d.value, 2e-5) << "t " << d.t << " iz " << d.iz << " iy " << d.iy;
   }
@@ -93,7 +93,8 @@ TEST(BtsTurbSim, OurWriterKeepsItWithinTheQuantisation) {
     for (std::size_t iz = 0; iz < 5; ++iz)
       for (std::size_t iy = 0; iy < 6; ++iy)
         for (std::size_t t = 0; t < 64; ++t)
-          ASSERT_NEAR(back->box.series(c, iy, iz)[t], f->box.series(c, iy, iz)[t], step)
+          ASSERT_NEAR(static_cast<double>(back->box.series(c, iy, iz)[t]),
+                      static_cast<double>(f->box.series(c, iy, iz)[t]), step)
               << c << " " << iz << " " << iy << " " << t;
   }
 }
