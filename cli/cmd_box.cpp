@@ -12,6 +12,7 @@
 #include "boxfile/texture.hpp"
 #include "cli/box_session.hpp"
 #include "cli/commands.hpp"
+#include "cli/pair_option.hpp"
 #include "cli/progress_bar.hpp"
 #include "cli/store_cli.hpp"
 #include "wind/box.hpp"
@@ -29,28 +30,6 @@ constexpr double kDefaultRoughnessM = 0.03;
 int usage(const std::string& message) {
   std::fprintf(stderr, "windlog box: %s\n", message.c_str());
   return kExitUsage;
-}
-
-// "AxB" (or "A" for both when allow_single) into two positive values.
-template <class T>
-bool parse_pair(const std::string& text, bool allow_single, T& a, T& b) {
-  const auto x = text.find('x');
-  auto one = [](const std::string& s, T& v) {
-    try {
-      std::size_t used = 0;
-      const double d = std::stod(s, &used);
-      if (used != s.size() || !std::isfinite(d) || d <= 0) return false;
-      if constexpr (std::is_integral_v<T>) {
-        if (d != std::floor(d) || d > 1e6) return false;
-      }
-      v = static_cast<T>(d);
-      return true;
-    } catch (const std::exception&) {
-      return false;
-    }
-  };
-  if (x == std::string::npos) return allow_single && one(text, a) && one(text, b);
-  return one(text.substr(0, x), a) && one(text.substr(x + 1), b);
 }
 
 std::optional<std::size_t> available_memory_bytes() {
@@ -71,12 +50,21 @@ struct Geometry {
 int resolve_geometry(const BoxCommandOptions& opt, bool texture, Geometry& g) {
   const std::string grid = opt.grid.value_or(texture ? "64x64" : "31x31");
   const std::string spacing = opt.spacing.value_or(texture ? "2" : "5");
-  if (!parse_pair(grid, false, g.n1, g.n2) || g.n1 * g.n2 < 2)
+  // Both sizes are always given: one number would be ambiguous between a square and a line.
+  const auto sizes = grid.find('x') == std::string::npos ? std::nullopt : parse_pair<long>(grid);
+  if (!sizes || sizes->first < 1 || sizes->second < 1 || (sizes->first == 1 && sizes->second == 1))
     return usage("--grid needs NYxNZ, two whole numbers >= 1 with at least 2 points, got '" + grid +
                  "'");
-  if (g.n1 > 4096 || g.n2 > 4096) return usage("--grid is limited to 4096 points a side");
-  if (!parse_pair(spacing, true, g.d1, g.d2))
+  if (sizes->first > 4096 || sizes->second > 4096)
+    return usage("--grid is limited to 4096 points a side");
+  g.n1 = static_cast<std::size_t>(sizes->first);
+  g.n2 = static_cast<std::size_t>(sizes->second);
+  const auto spacings = parse_pair<double>(spacing);
+  const auto positive = [](double d) { return std::isfinite(d) && d > 0; };
+  if (!spacings || !positive(spacings->first) || !positive(spacings->second))
     return usage("--spacing needs DYxDZ or D, positive metres, got '" + spacing + "'");
+  g.d1 = spacings->first;
+  g.d2 = spacings->second;
   g.hub = opt.hub_height_m.value_or(texture ? 10.0 : 90.0);
   g.dt = opt.dt_s.value_or(texture ? 0.25 : 0.05);
   const double duration = opt.duration_s.value_or(texture ? 64.0 : 630.0);

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/pair_option.hpp"
 #include "common/clock.hpp"
 #include "protocol/client_message.hpp"
 #include "protocol/field_frame.hpp"
@@ -58,31 +59,6 @@ std::optional<Url> parse_ws_url(const std::string& url) {
   }
   if (u.host.empty() || u.port.empty()) return std::nullopt;
   return u;
-}
-
-// "16x16" -> {16, 16}; "0.5" -> {0.5, 0.5}.
-template <class T>
-std::optional<std::pair<T, T>> parse_pair(const std::string& text) {
-  const auto x = text.find('x');
-  try {
-    std::size_t used = 0;
-    const std::string a = text.substr(0, x);
-    const std::string b = x == std::string::npos ? a : text.substr(x + 1);
-    T first, second;
-    if constexpr (std::is_integral_v<T>) {
-      first = static_cast<T>(std::stol(a, &used));
-      if (used != a.size()) return std::nullopt;
-      second = static_cast<T>(std::stol(b, &used));
-    } else {
-      first = std::stod(a, &used);
-      if (used != a.size()) return std::nullopt;
-      second = std::stod(b, &used);
-    }
-    if (used != b.size()) return std::nullopt;
-    return std::pair{first, second};
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
 }
 
 // Closes the socket if no frame arrives for timeout_s, so a blocking read returns.

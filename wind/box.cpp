@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wind/box_embedding.hpp"
+#include "wind/box_exact.hpp"
 #include "wind/profile.hpp"
 
 namespace windlog::wind {
@@ -116,11 +118,17 @@ std::size_t box_memory_bytes(const BoxSpec& s) {
   const std::size_t box =
       static_cast<std::size_t>(s.components) * s.n1 * s.n2 * row_stride(s.nt) * sizeof(float);
   const bool horizontal = s.plane == BoxPlane::kHorizontal;
-  std::size_t p1 = s.n1 <= 1 ? 1 : (horizontal || s.periodic_y ? s.n1 : 2 * s.n1 + 8);
-  std::size_t p2 = s.n2 <= 1 ? 1 : (horizontal ? s.n2 : 2 * s.n2 + 8);
+  const bool periodic = horizontal || s.periodic_y;
+  const std::size_t torus = detail::BoxEmbedding::torus_size(s.n1, periodic) *
+                            detail::BoxEmbedding::torus_size(s.n2, horizontal);
+  // Per torus point: a chunk's normals and transforms (2 x 4 bins of complex floats) and its
+  // scale tables (4 bins x 3 components of floats), under 128 bytes in all.
+  constexpr std::size_t kBufferBytesPerTorusPoint = 128;
+  // The exact bins' coherence matrix and its Cholesky factor, where generate_box() uses them.
   const std::size_t points = s.n1 * s.n2;
-  const std::size_t dense = points <= 2048 ? points * points * sizeof(double) * 2 : 0;
-  return box + 8 * p1 * p2 * 2 * sizeof(float) * 2 + dense;
+  const std::size_t dense =
+      !periodic && points <= detail::kMaxExactPoints ? 2 * points * points * sizeof(double) : 0;
+  return box + kBufferBytesPerTorusPoint * torus + dense;
 }
 
 }  // namespace windlog::wind

@@ -2,14 +2,10 @@
 
 #include <cmath>
 
+#include "wind/coherence.hpp"
+
 namespace windlog::wind::detail {
 namespace {
-
-bool smooth(std::size_t n) {
-  for (std::size_t f : {2u, 3u, 5u})
-    while (n % f == 0) n /= f;
-  return n == 1;
-}
 
 double multiplicity(std::size_t q, std::size_t p) {
   return q == 0 || 2 * q == p ? 1.0 : 2.0;
@@ -20,9 +16,7 @@ double multiplicity(std::size_t q, std::size_t p) {
 std::size_t BoxEmbedding::torus_size(std::size_t n, bool periodic) {
   if (n <= 1) return 1;
   if (periodic) return n;
-  std::size_t p = 2 * (n - 1);
-  while (!smooth(p) || p % 2 != 0) ++p;
-  return p;
+  return smooth_size_at_least(2 * (n - 1), true);
 }
 
 BoxEmbedding::BoxEmbedding(std::size_t n1, std::size_t n2, double d1_m, double d2_m, bool periodic1,

@@ -23,12 +23,6 @@ constexpr double kIecLambdaPerHeight = 0.7;
 constexpr double kIecLambdaHeightLimitM = 60.0;
 constexpr double kIecLambdaAboveLimitM = 42.0;
 
-bool smooth(std::size_t n) {
-  for (std::size_t f : {2u, 3u, 5u})
-    while (n % f == 0) n /= f;
-  return n == 1;
-}
-
 }  // namespace
 
 std::string_view coherence_kind_name(CoherenceKind kind) {
@@ -151,11 +145,20 @@ double neighbour_coherence(const CoherenceModel& model, double spacing_m, double
   return coherence(model, 0, spacing_m, lowest_hz, mean_speed_ms, height_m);
 }
 
+std::size_t smooth_size_at_least(std::size_t n, bool even) {
+  const auto smooth = [](std::size_t m) {
+    for (std::size_t f : {2u, 3u, 5u})
+      while (m % f == 0) m /= f;
+    return m == 1;
+  };
+  std::size_t p = std::max<std::size_t>(n, 1);
+  while (!smooth(p) || (even && p % 2 != 0)) ++p;
+  return p;
+}
+
 std::size_t embedding_size(std::size_t points, LateralDomain domain) {
   if (domain == LateralDomain::kPeriodic || points <= 1) return std::max<std::size_t>(points, 1);
-  std::size_t p = 2 * (points - 1);
-  while (!smooth(p)) ++p;
-  return p;
+  return smooth_size_at_least(2 * (points - 1), false);
 }
 
 struct CirculantEmbedding::Impl {

@@ -84,6 +84,9 @@ double neighbour_coherence(const CoherenceModel& model, double spacing_m, double
 // The torus size for M points: M for a periodic domain; otherwise the smallest P >= 2(M - 1)
 // whose prime factors are 2, 3 and 5 (at least 1), so the lateral transforms stay fast.
 std::size_t embedding_size(std::size_t points, LateralDomain domain);
+// The smallest p >= max(n, 1) whose prime factors are 2, 3 and 5 (and that is even, if asked):
+// a size FFTW transforms fast. embedding_size() and the boxes' 2-D tori use it.
+std::size_t smooth_size_at_least(std::size_t n, bool even);
 
 struct EmbeddingStats {
   std::size_t rows = 0;         // eigenvalue rows computed (frequencies x components)
