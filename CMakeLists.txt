@@ -40,6 +40,7 @@ add_subdirectory(boxfile)
 add_subdirectory(drivers)
 add_subdirectory(store)
 add_subdirectory(protocol)
+add_subdirectory(mqtt)
 add_subdirectory(daemon)
 add_subdirectory(cli)
 add_subdirectory(sim)  # am4204-sim, beside the programs: it uses the meter codec, science, store

@@ -30,3 +30,9 @@ add_subdirectory(loadgen)
 add_executable(validate_study validate_study.cpp)
 target_link_libraries(validate_study PRIVATE windlog_wind nlohmann_json::nlohmann_json
   windlog_warnings)
+
+# The client side of scripts/bench-mqtt: counts what a fleet of windlogd publishes, and measures
+# publish -> receive latency with the daemon's own mqtt::Publisher and mqtt::Subscriber.
+add_executable(mqtt_fleet mqtt_fleet.cpp)
+target_link_libraries(mqtt_fleet PRIVATE windlog_mqtt nlohmann_json::nlohmann_json
+  windlog_warnings)

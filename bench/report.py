@@ -320,6 +320,9 @@ def stream(run_dir, table, res, name="loadgen.json", section="stream", footprint
                       f"{p['daemon_rss_mib']:.1f} MiB", f"peak {p['daemon_hwm_mib']:.1f} MiB")
 
 
+KEPT_SECTIONS = ("mqtt",)
+
+
 def main():
     run_dir, out_path = sys.argv[1], sys.argv[2]
     res = {"machine": load(run_dir, "machine.json")}
@@ -332,6 +335,15 @@ def main():
     stream(run_dir, table, res, "loadgen_rt.json", "stream-rt", footprint=False)
     text = table.text()
     res["table"] = text.splitlines()
+    # Other scripts' sections (scripts/bench-mqtt writes "mqtt") are kept as they were.
+    try:
+        with open(out_path, encoding="utf-8") as fh:
+            before = json.load(fh)
+    except (OSError, ValueError):
+        before = {}
+    for key, value in before.items():
+        if key not in res and key in KEPT_SECTIONS:
+            res[key] = value
     with open(out_path, "w", encoding="utf-8") as fh:
         json.dump(res, fh, indent=1, default=str)
         fh.write("\n")

@@ -12,9 +12,16 @@ target_link_libraries(windlog PRIVATE windlog_wind windlog_boxfile windlog_store
 target_link_libraries(windlog PRIVATE windlog_daemon)
 # `windlog subscribe` speaks protocol v1 through the protocol library, over Beast.
 target_link_libraries(windlog PRIVATE windlog_protocol windlog_net Threads::Threads)
+# `windlog collect` subscribes through the MQTT library; its archive rules are a library of their
+# own so that cli_tests exercise them without a broker.
+add_library(windlog_collect_archive STATIC collect_archive.cpp)
+target_include_directories(windlog_collect_archive PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windlog_collect_archive PUBLIC windlog_store windlog_mqtt
+  PRIVATE windlog_warnings)
+target_link_libraries(windlog PRIVATE windlog_collect_archive windlog_mqtt)
 install(TARGETS windlog RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 windlog_add_tests(NAME cli_tests DEPS windlog_wind windlog_store windlog_boxfile
-  nlohmann_json::nlohmann_json)
+  windlog_collect_archive nlohmann_json::nlohmann_json)
 if(TARGET cli_tests)
   add_dependencies(cli_tests windlog am4204-sim)  # they run the built binaries
 endif()

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/prior_options.hpp"
 
@@ -218,6 +219,26 @@ struct SubscribeOptions {
   double timeout_s = 10;  // give up when no frame arrives for this long
 };
 int run_subscribe(const SubscribeOptions& opt);
+
+// ---- section: collect ------------------------------------------------------------------------
+// windlog collect: archive every windlogd station heard on an MQTT broker into one database
+// (cli/cmd_collect.cpp, rules in cli/collect_archive.hpp, docs/cli.md). A writer of db, like the
+// daemon. For each filter ending in "/sample" the same filter ending in "/state" is subscribed
+// too (first), for the retained site metadata. The session on the broker is persistent
+// (clean_session false, client_id fixed), so that it keeps QoS 1 samples while collect is away.
+struct CollectOptions {
+  std::string broker;  // mqtt://HOST[:PORT] | mqtts://HOST[:PORT]
+  std::string db;
+  std::vector<std::string> topics{"windlog/+/sample"};  // MQTT filters
+  std::string username;                                 // empty: none
+  std::string password_file;             // its first line is the password; needs username
+  std::string ca_file;                   // mqtts only; empty: the system's CA certificates
+  int qos = 1;                           // 0 | 1
+  std::optional<std::string> client_id;  // default: "windlog-collect-<hostname>"
+  double duration_s = 0;                 // stop after this long; 0: at SIGINT or SIGTERM
+  bool json = false;                     // the summary as one JSON object
+};
+int run_collect(const CollectOptions& opt);
 
 // ---- end of sections -------------------------------------------------------------------------
 

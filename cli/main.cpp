@@ -300,6 +300,36 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   subscribe_cmd->callback([&] { rc = run_subscribe(subscribe); });
 
+  // ---- section: collect ----------------------------------------------------------------------
+  CollectOptions collect;
+  auto* collect_cmd = app.add_subcommand(
+      "collect", "Archive every windlogd station heard on an MQTT broker into one database");
+  collect_cmd->add_option("--broker", collect.broker, "mqtt://HOST[:PORT] or mqtts://HOST[:PORT]")
+      ->required();
+  add_db(collect_cmd, collect.db);
+  collect_cmd
+      ->add_option("--topics", collect.topics,
+                   "MQTT filters; each .../sample one also subscribes .../state")
+      ->capture_default_str();
+  auto* collect_user = collect_cmd->add_option("--username", collect.username, "Broker login");
+  collect_cmd
+      ->add_option("--password-file", collect.password_file,
+                   "File whose first line is the password")
+      ->needs(collect_user);
+  collect_cmd->add_option("--ca-file", collect.ca_file,
+                          "mqtts: CA certificates (default: the system's)");
+  collect_cmd->add_option("--qos", collect.qos, "0 or 1")
+      ->check(CLI::IsMember({0, 1}))
+      ->capture_default_str();
+  collect_cmd->add_option("--client-id", collect.client_id,
+                          "Client id of the persistent session (default windlog-collect-HOSTNAME)");
+  collect_cmd
+      ->add_option("--duration", collect.duration_s, "Stop after S seconds (0: at SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  collect_cmd->add_flag("--json", collect.json, "Print the summary as one JSON object");
+  collect_cmd->callback([&] { rc = run_collect(collect); });
+
   // ---- end of sections -----------------------------------------------------------------------
 
   try {

@@ -9,14 +9,15 @@ windlog_module(windlog_daemon_base
   DEPS windlog_common PkgConfig::SYSTEMD fmt::fmt)
 windlog_module(windlog_daemon_config
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/config.cpp ${CMAKE_CURRENT_SOURCE_DIR}/config_options.cpp
-  DEPS windlog_daemon_base windlog_protocol windlog_wind windlog_lutron
+          ${CMAKE_CURRENT_SOURCE_DIR}/mqtt_options.cpp
+  DEPS windlog_daemon_base windlog_protocol windlog_wind windlog_lutron windlog_mqtt
        Boost::program_options)
 
 add_subdirectory(server)
 
 # The daemon's core: ingest, refit, live field, API and wiring.
 set(core_sources app.cpp app_hooks.cpp api.cpp fit_json.cpp high_band.cpp ingest.cpp
-  live_field.cpp live_model.cpp refit.cpp)
+  live_field.cpp live_model.cpp mqtt_bridge.cpp refit.cpp)
 list(TRANSFORM core_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 windlog_module(windlog_daemon SOURCES ${core_sources}
   DEPS windlog_daemon_config windlog_daemon_server windlog_wind windlog_store windlog_serial

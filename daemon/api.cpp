@@ -227,7 +227,8 @@ std::string status_json(const StationSnapshot& s) {
          {"connections", s.connections},
          {"client_errors", s.server.client_errors},
          {"low_band_ms", s.low_band_ms},
-         {"ingest", s.ingest}};
+         {"ingest", s.ingest},
+         {"mqtt", s.mqtt}};
   if (s.store) {
     j["store"] = {{"flushes_ok", s.store->flushes_ok},
                   {"flush_failures", s.store->flush_failures},

@@ -73,6 +73,18 @@ Expected<void, std::string> App::start() {
   store_api_ = std::make_unique<StoreApi>(config_.store.db_path);
   log::info("store", "recording session {} in {}", session_, config_.store.db_path);
 
+  if (config_.mqtt.enabled()) {
+    // A broker that is down is the publisher's business; only unusable options end up here,
+    // and even then the station records without MQTT.
+    auto bridge = MqttBridge::start(config_, {session_, info.started_ms});
+    if (bridge) {
+      mqtt_ = std::move(*bridge);
+    } else {
+      mqtt_error_ = bridge.error();
+      log::error("mqtt", "not publishing: {}", mqtt_error_);
+    }
+  }
+
   model_ = default_model(config_);
   auto field = LiveField::create(config_.field, model_.u, model_.v);
   if (!field) return unexpected("live field: " + field.error());
@@ -117,6 +129,7 @@ void App::on_sample(const lutron::Sample& s) {
     ring_speed_.pop_front();
     ring_t_ms_.pop_front();
   }
+  if (mqtt_) mqtt_->on_sample(s);
   if (field_) field_->on_sample(s.speed_ms);
   if (server_)
     server_->hub().publish_channel(server::Channel::kSamples,
@@ -162,11 +175,15 @@ void App::on_refit(RefitOutcome o) {
   } else {
     log::warning("store", "fit not stored: {}", inserted.error().describe());
   }
+  auto to_mqtt = [&](bool live) {
+    if (mqtt_) mqtt_->on_fit(fit, fit_id, o.window_start_ms, o.window_end_ms, live);
+  };
   LiveModel candidate = model_from_fit(fit, config_, fit_id, o.window_end_ms, window);
   server_->hub().publish_channel(
       server::Channel::kFits,
       protocol::fit_event_json(fit_id, fit.converged, fit.cost, candidate.info));
   if (!fit.converged) {
+    to_mqtt(false);
     return refit_failed(
         counters_.fits_failed, "did not converge", {{"fit_id", fit_id ? json(*fit_id) : json()}},
         window,
@@ -175,10 +192,12 @@ void App::on_refit(RefitOutcome o) {
   }
   if (auto swapped = field_->set_models(candidate.u, candidate.v, config_.model.crossfade_s, false);
       !swapped) {
+    to_mqtt(false);
     return refit_failed(counters_.models_refused, swapped.error(), json::object(), window,
                         "fitted model refused by the field: " + swapped.error());
   }
   model_ = std::move(candidate);
+  to_mqtt(true);
   last_fit_ = fit;
   last_fit_at_ = Clock::now();
   log::info("refit",
@@ -203,6 +222,7 @@ void App::on_device(DeviceStatus status, const std::string& port, const std::str
   device_status_ = status;
   device_port_ = port;
   if (field_) field_->set_device_offline(status != DeviceStatus::kConnected);
+  if (mqtt_) mqtt_->on_device(status);
   const auto level =
       status == DeviceStatus::kConnected ? log::Level::kNotice : log::Level::kWarning;
   log::write(level, "ingest",
@@ -216,6 +236,7 @@ void App::on_device(DeviceStatus status, const std::string& port, const std::str
 }
 
 void App::record_event(store::EventKind kind, const json& details) {
+  if (mqtt_) mqtt_->on_event(store::to_string(kind), details);
   if (!store_) return;
   store::EventRow e;
   e.session_id = session_;
@@ -314,8 +335,9 @@ void App::reload() {
   // bound socket and the running field, and needs a restart (docs/operations.md).
   if (c.listen.address != config_.listen.address || c.listen.port != config_.listen.port ||
       c.store.db_path != config_.store.db_path || c.site.height_m != config_.site.height_m ||
-      c.server.token != config_.server.token) {
-    log::warning("daemon", "reload: server, store, site and token changes need a restart");
+      c.server.token != config_.server.token || c.mqtt.url != config_.mqtt.url ||
+      c.mqtt.topic_prefix != config_.mqtt.topic_prefix) {
+    log::warning("daemon", "reload: server, store, site, token and mqtt changes need a restart");
   }
   config_.device = c.device;
   config_.log_level = c.log_level;
@@ -355,6 +377,7 @@ void App::shutdown() {
     }
   }
   refitter_.reset();
+  if (mqtt_) mqtt_->stop();  // after the store: at most ~1 s more to say "offline"
   exit_deadline_ = Clock::now() + kExitGrace;
   wait_for_sessions();
 }

@@ -3,6 +3,7 @@
 //   ingest -> store (flushed every store.flush_interval_s) + in-memory ring + live field low band
 //   every model.refit_every samples -> Refitter (worker) -> posted back -> store, cross-fade
 //   device status -> store events + client events
+//   samples, fits, events, state -> MQTT publisher (its own thread, bounded queue), if enabled
 //   server (HTTP, JSON API, WebSocket hub) <- live field frames
 //   signals: SIGTERM/SIGINT flush, close the session and leave the loop (exit 0); SIGHUP reloads
 //   sd_notify: READY=1 once the store is open and the port listens, WATCHDOG=1, STATUS=.
@@ -25,6 +26,7 @@
 #include "daemon/ingest.hpp"
 #include "daemon/live_field.hpp"
 #include "daemon/live_model.hpp"
+#include "daemon/mqtt_bridge.hpp"
 #include "daemon/refit.hpp"
 #include "daemon/server/server.hpp"
 #include "store/store.hpp"
@@ -75,6 +77,8 @@ class App : public server::ServerHooks {
   std::unique_ptr<server::Server> server_;
   std::unique_ptr<Ingest> ingest_;
   std::unique_ptr<Refitter> refitter_;
+  std::unique_ptr<MqttBridge> mqtt_;  // null unless mqtt.url is set and the client was made
+  std::string mqtt_error_;            // why it could not be made
   boost::asio::signal_set signals_;
   boost::asio::steady_timer flush_timer_, status_timer_, exit_timer_;
   std::optional<std::chrono::microseconds> watchdog_;

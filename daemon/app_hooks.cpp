@@ -36,6 +36,11 @@ StationSnapshot App::snapshot() const {
     s.lowband_delay_s = field_->lowband_delay_s();
   }
   if (ingest_) s.ingest = ingest_->counters_json();
+  if (mqtt_) {
+    s.mqtt = mqtt_->status_json();
+  } else if (config_.mqtt.enabled()) {
+    s.mqtt = {{"enabled", true}, {"state", "failed"}, {"last_error", mqtt_error_}};
+  }
   if (store_) {
     s.store = store_->counters();
     s.store_pending = store_->pending_samples();

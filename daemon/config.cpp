@@ -139,6 +139,7 @@ Expected<void, ConfigError> resolve(const Source& src, bool terrain_read, Config
   auto prior = wind::make_prior(c.refit.spec, site.terrain);
   if (!prior) return unexpected(invalid("fit.prior: " + prior.error().message));
   c.fit.prior = *prior;
+  if (auto ok = resolve_mqtt(c.mqtt, site.station); !ok) return unexpected(invalid(ok.error()));
   return {};
 }
 

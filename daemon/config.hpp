@@ -15,6 +15,7 @@
 #include "daemon/ingest_options.hpp"
 #include "daemon/live_field_options.hpp"
 #include "daemon/log.hpp"
+#include "daemon/mqtt_options.hpp"
 #include "daemon/server/server_options.hpp"
 #include "store/store.hpp"
 #include "wind/fit.hpp"
@@ -84,6 +85,7 @@ struct Config {
   server::ServerOptions server;  // [server] the rest; default_height_m is the site's
   RefitOptions refit;            // [fit]
   wind::FitOptions fit;          // the site's height and roughness, 1 Hz samples, the prior
+  MqttOptions mqtt;              // [mqtt]
   log::Level log_level = log::Level::kInfo;  // [log]
 
   std::string config_path;  // the file read, or "" when none

@@ -3,6 +3,7 @@
 #include "common/net.hpp"
 
 #include <boost/asio/io_context.hpp>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -46,6 +47,9 @@ int main(int argc, char** argv) {
     case Action::kRun:
       break;
   }
+  // A peer that closes its socket must be an error on write, not the end of the daemon
+  // (libmosquitto writes with write(2), without MSG_NOSIGNAL).
+  std::signal(SIGPIPE, SIG_IGN);
   boost::asio::io_context io;
   App app(io, std::move(*inv), default_web_root());
   if (auto started = app.start(); !started) {

@@ -6,7 +6,8 @@ set(fuzz_targets
   lutron_decoder:windlog_lutron
   client_message:windlog_protocol
   sample_csv:windlog_store
-  config:windlog_daemon_config)
+  config:windlog_daemon_config
+  mqtt_payload:windlog_mqtt)
 
 add_custom_target(windlog_fuzz)
 foreach(entry IN LISTS fuzz_targets)

@@ -24,3 +24,10 @@ windlog_add_tests(NAME integration_tests DEPS windlog_test_harness windlog_daemo
 # The fault suite: label `fault`, short sizes under ctest, full with scripts/faults.
 add_subdirectory(fault)
 add_subdirectory(sanitizer)
+
+# The MQTT tests: a real mosquitto on loopback (broker.hpp) against windlogd and windlog collect.
+add_library(windlog_test_broker STATIC broker.cpp)
+target_include_directories(windlog_test_broker PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windlog_test_broker PUBLIC windlog_test_harness windlog_mqtt
+  PRIVATE windlog_warnings)
+add_subdirectory(mqtt)

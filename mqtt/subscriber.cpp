@@ -1,0 +1,83 @@
+#include "mqtt/subscriber.hpp"
+
+#include <mosquitto.h>
+
+#include <algorithm>
+#include <atomic>
+
+#include "mqtt/link.hpp"
+
+namespace windlog::mqtt {
+
+struct Subscriber::Impl {
+  std::vector<std::string> filters;
+  std::unique_ptr<Link> link;
+  std::atomic<bool> stopping{false};
+  SubscriberStatus status;
+  const MessageFn* on_message = nullptr;
+
+  Link::Hooks hooks() {
+    return {[this] { connected(); },
+            [this](bool) { status.connected = false; },
+            {},
+            [this](const mosquitto_message& m) { received(m); }};
+  }
+
+  // Clean session: the subscriptions are made again on every connection.
+  void connected() {
+    status.connected = true;
+    for (const auto& f : filters) {
+      const int rc = mosquitto_subscribe(link->handle(), nullptr, f.c_str(), link->options().qos);
+      if (rc != MOSQ_ERR_SUCCESS) return link->fail("subscribe " + f + ": " + error_text(rc));
+    }
+  }
+
+  void received(const mosquitto_message& m) {
+    ++status.messages;
+    if (!on_message || !*on_message) return;
+    const std::string_view payload(static_cast<const char*>(m.payload),
+                                   static_cast<std::size_t>(std::max(0, m.payloadlen)));
+    (*on_message)({m.topic ? std::string_view(m.topic) : std::string_view(), payload, m.retain});
+  }
+};
+
+Expected<std::unique_ptr<Subscriber>, std::string> Subscriber::create(
+    ClientOptions options, std::vector<std::string> filters, LogFn log) {
+  auto impl = std::make_unique<Impl>();
+  impl->filters = std::move(filters);
+  options.will.reset();
+  auto link = Link::create(std::move(options), std::move(log), impl->hooks());
+  if (!link) return unexpected(link.error());
+  impl->link = std::move(*link);
+  return std::unique_ptr<Subscriber>(new Subscriber(std::move(impl)));
+}
+
+Subscriber::Subscriber(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Subscriber::~Subscriber() = default;
+
+void Subscriber::run_for(std::chrono::milliseconds duration, const MessageFn& on_message) {
+  Impl& s = *impl_;
+  s.on_message = &on_message;
+  const auto deadline = Link::Clock::now() + duration;
+  while (!s.stopping.load() && Link::Clock::now() < deadline) {
+    s.link->step(deadline);
+    const LinkCounters& c = s.link->counters();
+    s.status.connects = c.connects;
+    s.status.connect_failures = c.connect_failures;
+    s.status.auth_failures = c.auth_failures;
+    s.status.last_error = c.last_error;
+  }
+  s.on_message = nullptr;
+}
+
+void Subscriber::stop() {
+  impl_->stopping.store(true);
+  impl_->link->wake();
+}
+
+const SubscriberStatus& Subscriber::status() const {
+  return impl_->status;
+}
+
+}  // namespace windlog::mqtt
