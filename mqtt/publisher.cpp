@@ -56,6 +56,7 @@ struct Publisher::Impl {
   // its mid is known here: such reports are kept while sending, and matched when it returns.
   bool sending = false;
   std::set<int> reported_while_sending;
+  bool announce_online = false;  // a new connection's first message, "online", is due
 
   Link::Hooks hooks() {
     return {[this] { connected(); },
@@ -65,19 +66,19 @@ struct Publisher::Impl {
   }
 
   void connected() {
-    {
-      std::lock_guard lock(mutex);
-      status.connected = true;
-      status.state = "connected";
-      status.connected_since_ms = unix_ms();
-      for (const auto& [topic, payload] : retained) dirty.insert(topic);
-    }
-    // Online first, so that everything after it is seen as coming from a live station.
-    if (options.will) send(options.will->topic, kOnline, true);
+    std::lock_guard lock(mutex);
+    status.connected = true;
+    status.state = "connected";
+    status.connected_since_ms = unix_ms();
+    for (const auto& [topic, payload] : retained) dirty.insert(topic);
+    // Sent by pump(), not here: libmosquitto calls this holding its own locks, and publishing
+    // from inside would take them in another order than everywhere else.
+    announce_online = options.will.has_value();
   }
 
   // Puts the unacknowledged messages back at the head of the queue, in their order.
   void lost(bool) {
+    announce_online = false;
     std::lock_guard lock(mutex);
     for (auto it = inflight.rbegin(); it != inflight.rend(); ++it) {
       if (it->second) queue.push_front(std::move(*it->second));
@@ -141,6 +142,11 @@ struct Publisher::Impl {
   // Hands messages to the socket while the in-flight window has room: retained state first.
   void pump() {
     const auto window = static_cast<std::size_t>(std::max(1, options.max_inflight));
+    // Online first, so that everything after it is seen as coming from a live station.
+    if (announce_online && link->connected()) {
+      if (!send(options.will->topic, kOnline, true)) return;
+      announce_online = false;
+    }
     while (link->connected() && inflight.size() < window) {
       std::string topic, payload;
       bool retain = false;

@@ -15,17 +15,28 @@ struct Subscriber::Impl {
   std::atomic<bool> stopping{false};
   SubscriberStatus status;
   const MessageFn* on_message = nullptr;
+  bool subscribe_due = false;
 
   Link::Hooks hooks() {
     return {[this] { connected(); },
-            [this](bool) { status.connected = false; },
+            [this](bool) {
+              status.connected = false;
+              subscribe_due = false;
+            },
             {},
             [this](const mosquitto_message& m) { received(m); }};
   }
 
-  // Clean session: the subscriptions are made again on every connection.
+  // The subscriptions are made again on every connection, by subscribe() after the step:
+  // libmosquitto calls this holding its own locks, and subscribing from inside would take them
+  // in another order than everywhere else.
   void connected() {
     status.connected = true;
+    subscribe_due = true;
+  }
+
+  void subscribe() {
+    subscribe_due = false;
     for (const auto& f : filters) {
       const int rc = mosquitto_subscribe(link->handle(), nullptr, f.c_str(), link->options().qos);
       if (rc != MOSQ_ERR_SUCCESS) return link->fail("subscribe " + f + ": " + error_text(rc));
@@ -62,6 +73,7 @@ void Subscriber::run_for(std::chrono::milliseconds duration, const MessageFn& on
   const auto deadline = Link::Clock::now() + duration;
   while (!s.stopping.load() && Link::Clock::now() < deadline) {
     s.link->step(deadline);
+    if (s.subscribe_due && s.link->connected()) s.subscribe();
     const LinkCounters& c = s.link->counters();
     s.status.connects = c.connects;
     s.status.connect_failures = c.connect_failures;
