@@ -26,24 +26,6 @@ std::uint64_t mqtt_count(const json& status, const char* key) {
   return status["mqtt"].value(key, std::uint64_t{0});
 }
 
-// The t_ms of the daemon's only session, as committed.
-std::vector<std::int64_t> stored_t_ms(const fs::path& db) {
-  store::OpenOptions o;
-  o.read_only = true;
-  auto s = store::Store::open(db.string(), o);
-  if (!s) throw std::runtime_error(s.error().describe());
-  auto sessions = s->list_sessions();
-  if (!sessions || sessions->size() != 1) throw std::runtime_error("not exactly one session");
-  std::vector<std::int64_t> out;
-  if (!s->scan_samples(sessions->front().id, {}, [&](const store::SampleRow& r) {
-        out.push_back(r.t_ms);
-        return true;
-      })) {
-    throw std::runtime_error("scan_samples failed");
-  }
-  return out;
-}
-
 std::optional<std::int64_t> t_ms_of(const Heard& h) {
   auto j = json::parse(h.payload, nullptr, false);
   if (!j.is_object() || !j["t_ms"].is_number_integer()) return std::nullopt;
@@ -130,7 +112,8 @@ TEST(MqttDaemon, BrokerRestartLosesNoSampleAndRepublishesTheRetainedState) {
   const auto samples_before_stop = (*s)["samples"].get<std::size_t>();
   st.daemon->signal(SIGTERM);
   ASSERT_EQ(st.daemon->wait_exit(10s), 0) << st.daemon_log();
-  const std::vector<std::int64_t> t_ms = stored_t_ms(st.db);
+  std::vector<std::int64_t> t_ms;
+  for (const auto& [t, row] : read_store(st.db).samples) t_ms.push_back(t);
   ASSERT_GE(t_ms.size(), samples_before_stop);
   for (std::size_t k = 1; k < t_ms.size(); ++k) {
     ASSERT_EQ(t_ms[k] - t_ms[k - 1], kFramePeriodMs) << "gap after sample " << k - 1;

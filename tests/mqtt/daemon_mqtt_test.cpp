@@ -53,34 +53,6 @@ bool heard_payload(Listener& l, const std::string& topic, const std::string& pay
       .has_value();
 }
 
-struct Stored {
-  std::int64_t session = 0;
-  std::map<std::int64_t, store::SampleRow> samples;  // by t_ms
-  std::vector<std::string> event_kinds;
-};
-
-// The daemon's only session, as committed, read through a read-only connection.
-Stored read_store(const fs::path& db) {
-  Stored out;
-  store::OpenOptions o;
-  o.read_only = true;
-  auto s = store::Store::open(db.string(), o);
-  if (!s) throw std::runtime_error(s.error().describe());
-  auto sessions = s->list_sessions();
-  if (!sessions || sessions->size() != 1) throw std::runtime_error("not exactly one session");
-  out.session = sessions->front().id;
-  if (!s->scan_samples(out.session, {}, [&](const store::SampleRow& r) {
-        out.samples[r.t_ms] = r;
-        return true;
-      })) {
-    throw std::runtime_error("scan_samples failed");
-  }
-  auto events = s->list_events(out.session);
-  if (!events) throw std::runtime_error("list_events failed");
-  for (const auto& e : *events) out.event_kinds.emplace_back(store::to_string(e.kind));
-  return out;
-}
-
 TEST(MqttDaemon, PublishedSamplesAreTheStoredOnesAndStateAndEventsArrive) {
   TempDir tmp;
   Broker broker;
