@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
+#include <string_view>
 
 namespace windlog::mqtt {
 namespace {
@@ -18,7 +20,20 @@ TEST(Discovery, ConfigsMeetHomeAssistantsSensorSchema) {
   DiscoveryInput in{"homeassistant", "roof mast", "windlog/roof mast", "Roof", "windlogd 0.1.0"};
   const auto messages = discovery_messages(in);
   ASSERT_EQ(messages.size(), 5u);
-  const std::regex topic_re("homeassistant/sensor/[a-zA-Z0-9_-]+/[a-zA-Z0-9_-]+/config");
+  // homeassistant/sensor/<id>/<id>/config, each id of [a-zA-Z0-9_-]+.
+  auto is_id = [](std::string_view id) {
+    return !id.empty() && std::all_of(id.begin(), id.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+  };
+  auto topic_ok = [&](std::string_view t) {
+    const std::string_view head = "homeassistant/sensor/", tail = "/config";
+    if (!t.starts_with(head) || !t.ends_with(tail)) return false;
+    t = t.substr(head.size(), t.size() - head.size() - tail.size());
+    const auto slash = t.find('/');
+    return slash != std::string_view::npos && is_id(t.substr(0, slash)) &&
+           is_id(t.substr(slash + 1));
+  };
   const std::set<std::pair<std::string, std::string>> class_units = {{"wind_speed", "m/s"},
                                                                      {"temperature",
                                                                       "\xC2\xB0"
@@ -29,7 +44,7 @@ TEST(Discovery, ConfigsMeetHomeAssistantsSensorSchema) {
   json first_device;
   for (const auto& m : messages) {
     SCOPED_TRACE(m.topic);
-    EXPECT_TRUE(std::regex_match(m.topic, topic_re));
+    EXPECT_TRUE(topic_ok(m.topic));
     const json c = json::parse(m.payload);
     ASSERT_TRUE(c.is_object());
     EXPECT_EQ(c["state_topic"], "windlog/roof mast/state");

@@ -16,8 +16,14 @@ target_include_directories(windlog_test_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windlog_test_harness PUBLIC windlog_test_paths nlohmann_json::nlohmann_json
   Threads::Threads PRIVATE windlog_net windlog_warnings)
 target_compile_definitions(windlog_test_harness PRIVATE BOOST_BEAST_USE_STD_STRING_VIEW)
-# The tests run the built programs.
-add_dependencies(windlog_test_harness windlogd am4204-sim windlog)
+# The tests run the built programs. The TSan build runs none of the tests that start windlog
+# (the tsan test preset's filter), so it does not build the command-line tool, which is as large
+# as the daemon.
+if(WINDLOG_SANITIZE_THREAD)
+  add_dependencies(windlog_test_harness windlogd am4204-sim)
+else()
+  add_dependencies(windlog_test_harness windlogd am4204-sim windlog)
+endif()
 
 windlog_add_tests(NAME integration_tests DEPS windlog_test_harness windlog_daemon windlog_store
   windlog_wind windlog_protocol)
