@@ -80,9 +80,9 @@ Expected<std::vector<std::string>, std::string> subscription_filters(
 // The client options from the command line; the error is a usage error.
 Expected<mqtt::ClientOptions, std::string> client_options(const CollectOptions& opt) {
   mqtt::ClientOptions o;
-  auto url = mqtt::parse_broker_url(opt.broker);
-  if (!url) return unexpected("--broker: " + url.error());
-  o.url = *url;
+  WINDLOG_TRY(mqtt::apply_broker_access({opt.broker, opt.username, opt.password_file, opt.ca_file},
+                                        {"--broker", "--username", "--password-file", "--ca-file"},
+                                        o));
   o.client_id = opt.client_id ? *opt.client_id : default_client_id();
   if (o.client_id.empty()) {
     return unexpected(std::string("--client-id: a persistent session needs a client id"));
@@ -90,19 +90,6 @@ Expected<mqtt::ClientOptions, std::string> client_options(const CollectOptions& 
   // The broker keeps this client's subscriptions and its QoS 1 messages while it is away.
   o.clean_session = false;
   o.qos = opt.qos;
-  o.username = opt.username;
-  if (!opt.password_file.empty()) {
-    auto password = mqtt::read_password_file(opt.password_file);
-    if (!password) return unexpected("--password-file: " + password.error());
-    o.password = *password;
-  }
-  if (!opt.ca_file.empty()) {
-    if (!o.url.tls) return unexpected(std::string("--ca-file needs an mqtts:// broker"));
-    if (auto ok = mqtt::check_readable(opt.ca_file, "CA file"); !ok) {
-      return unexpected("--ca-file: " + ok.error());
-    }
-    o.ca_file = opt.ca_file;
-  }
   return o;
 }
 

@@ -60,7 +60,7 @@ Expected<std::unique_ptr<MqttBridge>, std::string> MqttBridge::start(const Confi
   }
   bridge->publish_state();
   log::notice("mqtt", "publishing to {} under {}/ (qos {}, discovery {})", m.url, m.topic_prefix,
-              m.qos, m.discovery ? "on" : "off");
+              m.client.qos, m.discovery ? "on" : "off");
   return bridge;
 }
 
@@ -189,13 +189,13 @@ json MqttBridge::status_json() const {
   return {{"enabled", true},
           {"broker", m.url},
           {"topic_prefix", m.topic_prefix},
-          {"client_id", m.client_id},
+          {"client_id", m.client.client_id},
           {"state", s.state},
           {"connected", s.connected},
           {"queued", s.queued},
-          {"queue_limit", m.queue_messages},
+          {"queue_limit", m.client.queue_messages},
           {"inflight", s.inflight},
-          {"inflight_limit", m.max_inflight},
+          {"inflight_limit", m.client.max_inflight},
           {"enqueued", s.enqueued},
           {"published", s.published},
           {"dropped", s.dropped},

@@ -9,23 +9,15 @@
 namespace windlog::daemon {
 
 struct MqttOptions {
-  std::string url;  // mqtt://HOST[:PORT] or mqtts://HOST[:PORT]; empty: no publishing
-  std::string username;
+  std::string url;            // mqtt://HOST[:PORT] or mqtts://HOST[:PORT]; empty: no publishing
   std::string password_file;  // its first line is the password
-  std::string ca_file;        // mqtts: CA certificates; empty: the system's
   std::string topic_prefix;   // default windlog/<site.station>
-  std::string client_id;      // default windlogd-<site.station>
-  int qos = 1;
-  bool retain_state = true;  // .../state and .../fit retained
-  bool discovery = true;     // Home Assistant discovery configs (false: they are cleared)
+  bool retain_state = true;   // .../state and .../fit retained
+  bool discovery = true;      // Home Assistant discovery configs (false: they are cleared)
   std::string discovery_prefix = "homeassistant";
-  int queue_messages = 1000;
-  int max_inflight = 20;
-  int keepalive_s = 30;
-  double reconnect_min_s = 0.5;
-  double reconnect_max_s = 30;
-
-  // Filled by resolve_mqtt(): the client's options, with the URL parsed and the password read.
+  // The client's options. The file binds username, ca_file, client_id (default
+  // windlogd-<site.station>), qos, queue_messages, max_inflight, keepalive_s and the reconnect
+  // delays into it directly; resolve_mqtt() adds the parsed URL, the password and the will.
   mqtt::ClientOptions client;
   bool enabled() const { return !url.empty(); }
 };

@@ -121,7 +121,6 @@ TEST_F(MqttOptionsTest, DefaultsFollowTheStationAndTheClientGetsTheResolvedValue
   const MqttOptions& m = inv->config.mqtt;
   EXPECT_TRUE(m.enabled());
   EXPECT_EQ(m.topic_prefix, "windlog/roof");
-  EXPECT_EQ(m.client_id, "windlogd-roof");
   EXPECT_EQ(m.discovery_prefix, "homeassistant");
   EXPECT_TRUE(m.discovery);
   const mqtt::ClientOptions& c = m.client;

@@ -39,6 +39,24 @@ struct ClientOptions {
   std::optional<Will> will;
 };
 
+// The broker and credentials as a user gives them (empty: not given), and what the user calls
+// each setting ("mqtt.url" in windlogd.conf, "--broker" for windlog collect), for the errors.
+struct BrokerAccess {
+  std::string url, username, password_file, ca_file;
+};
+struct BrokerAccessNames {
+  const char* url;
+  const char* username;
+  const char* password_file;
+  const char* ca_file;
+};
+
+// Sets out's url, username, password (the password file's first line) and ca_file. Refuses a
+// malformed URL, a password file without a user name, a CA file without mqtts://, and a file
+// that cannot be read; the error starts with the setting's name.
+Expected<void, std::string> apply_broker_access(const BrokerAccess& in,
+                                                const BrokerAccessNames& names, ClientOptions& out);
+
 // The first line of a password file, without its line ending. The error names the file.
 Expected<std::string, std::string> read_password_file(const std::string& path);
 

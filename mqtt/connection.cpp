@@ -35,6 +35,35 @@ Expected<std::string, std::string> read_password_file(const std::string& path) {
   return line;
 }
 
+Expected<void, std::string> apply_broker_access(const BrokerAccess& in,
+                                                const BrokerAccessNames& names,
+                                                ClientOptions& out) {
+  const std::string url_name = names.url, password_name = names.password_file,
+                    ca_name = names.ca_file;
+  auto url = parse_broker_url(in.url);
+  if (!url) return unexpected(url_name + ": " + url.error());
+  out.url = *url;
+  out.username = in.username;
+  out.password.clear();
+  if (!in.password_file.empty()) {
+    if (in.username.empty()) {
+      return unexpected(password_name + " needs " + std::string(names.username));
+    }
+    auto password = read_password_file(in.password_file);
+    if (!password) return unexpected(password_name + ": " + password.error());
+    out.password = *password;
+  }
+  out.ca_file.clear();
+  if (!in.ca_file.empty()) {
+    if (!url->tls) return unexpected(ca_name + " needs an mqtts:// URL");
+    if (auto ok = check_readable(in.ca_file, "CA file"); !ok) {
+      return unexpected(ca_name + ": " + ok.error());
+    }
+    out.ca_file = in.ca_file;
+  }
+  return {};
+}
+
 Expected<void, std::string> check_readable(const std::string& path, const char* what) {
   std::ifstream in(path);
   if (!in) return unexpected(std::string(what) + " " + path + ": " + std::strerror(errno));

@@ -13,16 +13,13 @@ struct Subscriber::Impl {
   std::vector<std::string> filters;
   std::unique_ptr<Link> link;
   std::atomic<bool> stopping{false};
-  SubscriberStatus status;
+  std::uint64_t messages = 0;
   const MessageFn* on_message = nullptr;
   bool subscribe_due = false;
 
   Link::Hooks hooks() {
     return {[this] { connected(); },
-            [this](bool) {
-              status.connected = false;
-              subscribe_due = false;
-            },
+            [this](bool) { subscribe_due = false; },
             {},
             [this](const mosquitto_message& m) { received(m); }};
   }
@@ -30,10 +27,7 @@ struct Subscriber::Impl {
   // The subscriptions are made again on every connection, by subscribe() after the step:
   // libmosquitto calls this holding its own locks, and subscribing from inside would take them
   // in another order than everywhere else.
-  void connected() {
-    status.connected = true;
-    subscribe_due = true;
-  }
+  void connected() { subscribe_due = true; }
 
   void subscribe() {
     subscribe_due = false;
@@ -44,7 +38,7 @@ struct Subscriber::Impl {
   }
 
   void received(const mosquitto_message& m) {
-    ++status.messages;
+    ++messages;
     if (!on_message || !*on_message) return;
     const std::string_view payload(static_cast<const char*>(m.payload),
                                    static_cast<std::size_t>(std::max(0, m.payloadlen)));
@@ -74,11 +68,6 @@ void Subscriber::run_for(std::chrono::milliseconds duration, const MessageFn& on
   while (!s.stopping.load() && Link::Clock::now() < deadline) {
     s.link->step(deadline);
     if (s.subscribe_due && s.link->connected()) s.subscribe();
-    const LinkCounters& c = s.link->counters();
-    s.status.connects = c.connects;
-    s.status.connect_failures = c.connect_failures;
-    s.status.auth_failures = c.auth_failures;
-    s.status.last_error = c.last_error;
   }
   s.on_message = nullptr;
 }
@@ -88,8 +77,10 @@ void Subscriber::stop() {
   impl_->link->wake();
 }
 
-const SubscriberStatus& Subscriber::status() const {
-  return impl_->status;
+SubscriberStatus Subscriber::status() const {
+  const LinkCounters& c = impl_->link->counters();
+  return {impl_->link->connected(), impl_->messages, c.connects,
+          c.connect_failures,       c.auth_failures, c.last_error};
 }
 
 }  // namespace windlog::mqtt

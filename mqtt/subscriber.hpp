@@ -50,7 +50,7 @@ class Subscriber {
   // Makes run_for() return at its next step; async-signal-safe.
   void stop();
 
-  const SubscriberStatus& status() const;
+  SubscriberStatus status() const;  // from the connection's own counters
 
   struct Impl;
 
