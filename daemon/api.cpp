@@ -1,7 +1,6 @@
 #include "daemon/api.hpp"
 
 #include <charconv>
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "daemon/fit_json.hpp"
@@ -12,6 +11,7 @@ namespace windlog::daemon {
 namespace {
 
 using nlohmann::json;
+using protocol::finite_or_null;
 
 std::optional<std::int64_t> to_int(std::string_view text) {
   std::int64_t v = 0;
@@ -53,36 +53,33 @@ json session_json(const store::SessionRow& s) {
               {"duration_ms", s.duration_ms()}};
 }
 
-json num(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
 json fit_json(const store::FitRow& f) {
   return json{{"id", f.id},
               {"t_ms", f.window_end_ms},
               {"window_start_ms", f.window_start_ms},
               {"window_samples", f.sample_count},
-              {"A", num(f.params.a)},
-              {"B", num(f.params.b)},
-              {"alpha", num(f.params.alpha)},
-              {"beta", num(f.params.beta)},
-              {"gamma", num(f.params.gamma)},
-              {"A_se", num(f.std_error.a)},
-              {"B_se", num(f.std_error.b)},
-              {"alpha_se", num(f.std_error.alpha)},
-              {"beta_se", num(f.std_error.beta)},
-              {"gamma_se", num(f.std_error.gamma)},
-              {"mean_speed_ms", num(f.mean_speed_ms)},
-              {"max_speed_ms", num(f.max_speed_ms)},
-              {"sigma_ms", num(f.sigma_ms)},
-              {"ustar_ms", num(f.ustar_ms)},
-              {"turbulence_intensity", num(f.turbulence_intensity)},
-              {"cost", num(f.cost)},
-              {"logrms_fit", num(f.logrms_fit)},
-              {"logrms_kaimal", num(f.logrms_kaimal)},
-              {"fm", num(f.fm)},
-              {"gm", num(f.gm)},
-              {"fm_se", num(f.fm_se)},
-              {"gm_se", num(f.gm_se)},
+              {"A", finite_or_null(f.params.a)},
+              {"B", finite_or_null(f.params.b)},
+              {"alpha", finite_or_null(f.params.alpha)},
+              {"beta", finite_or_null(f.params.beta)},
+              {"gamma", finite_or_null(f.params.gamma)},
+              {"A_se", finite_or_null(f.std_error.a)},
+              {"B_se", finite_or_null(f.std_error.b)},
+              {"alpha_se", finite_or_null(f.std_error.alpha)},
+              {"beta_se", finite_or_null(f.std_error.beta)},
+              {"gamma_se", finite_or_null(f.std_error.gamma)},
+              {"mean_speed_ms", finite_or_null(f.mean_speed_ms)},
+              {"max_speed_ms", finite_or_null(f.max_speed_ms)},
+              {"sigma_ms", finite_or_null(f.sigma_ms)},
+              {"ustar_ms", finite_or_null(f.ustar_ms)},
+              {"turbulence_intensity", finite_or_null(f.turbulence_intensity)},
+              {"cost", finite_or_null(f.cost)},
+              {"logrms_fit", finite_or_null(f.logrms_fit)},
+              {"logrms_kaimal", finite_or_null(f.logrms_kaimal)},
+              {"fm", finite_or_null(f.fm)},
+              {"gm", finite_or_null(f.gm)},
+              {"fm_se", finite_or_null(f.fm_se)},
+              {"gm_se", finite_or_null(f.gm_se)},
               {"converged", f.converged},
               {"mode", f.mode},
               {"prior", prior_json(f.prior)},

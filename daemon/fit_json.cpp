@@ -3,14 +3,14 @@
 #include <cmath>
 #include <limits>
 
+#include "protocol/server_message.hpp"
+
 namespace windlog::daemon {
 namespace {
 
 using json = nlohmann::json;
+using protocol::finite_or_null;
 
-json num(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
 json flag_json(const std::optional<bool>& v) {
   return v ? json(*v) : json(nullptr);
 }
@@ -43,16 +43,18 @@ store::FitIdentified identified_values(const std::array<bool, wind::kPriorDims>&
 }
 
 json prior_json(const store::FitPriorValues& p) {
-  return json{
-      {"source", p.source},
-      {"sequential", p.sequential},
-      {"centre",
-       {{"alpha", num(p.alpha)}, {"gamma", num(p.gamma)}, {"fm", num(p.fm)}, {"gm", num(p.gm)}}},
-      {"sd_ln",
-       {{"alpha", num(p.alpha_sd_ln)},
-        {"gamma", num(p.gamma_sd_ln)},
-        {"fm", num(p.fm_sd_ln)},
-        {"gm", num(p.gm_sd_ln)}}}};
+  return json{{"source", p.source},
+              {"sequential", p.sequential},
+              {"centre",
+               {{"alpha", finite_or_null(p.alpha)},
+                {"gamma", finite_or_null(p.gamma)},
+                {"fm", finite_or_null(p.fm)},
+                {"gm", finite_or_null(p.gm)}}},
+              {"sd_ln",
+               {{"alpha", finite_or_null(p.alpha_sd_ln)},
+                {"gamma", finite_or_null(p.gamma_sd_ln)},
+                {"fm", finite_or_null(p.fm_sd_ln)},
+                {"gm", finite_or_null(p.gm_sd_ln)}}}};
 }
 
 json identified_json(const store::FitIdentified& i) {

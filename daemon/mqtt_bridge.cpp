@@ -7,21 +7,19 @@
 #include "daemon/log.hpp"
 #include "mqtt/discovery.hpp"
 #include "mqtt/payload.hpp"
+#include "protocol/server_message.hpp"
 
 namespace windlog::daemon {
 namespace {
 
 using nlohmann::json;
+using protocol::finite_or_null;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kGustSamples = 3;
 
-json number_or_null(double v) {
-  return std::isfinite(v) ? json(v) : json();
-}
-
 json with_sd(double value, double sd) {
-  return {{"value", number_or_null(value)}, {"sd", number_or_null(sd)}};
+  return {{"value", finite_or_null(value)}, {"sd", finite_or_null(sd)}};
 }
 
 log::Level level_of(mqtt::LogLevel l) {
@@ -117,11 +115,11 @@ void MqttBridge::on_fit(const wind::FitResult& fit, std::optional<std::int64_t> 
                  {"gamma", with_sd(p.gamma, e.gamma)}};
   j["peak"] = {{"f_m", with_sd(fit.fm, fit.fm_se)}, {"G_m", with_sd(fit.Gm, fit.Gm_se)}};
   j["near_bound"] = fit.near_bound;
-  j["U_m_s"] = number_or_null(fit.stats.mean_speed_ms);
-  j["sigma_u_m_s"] = number_or_null(fit.stats.sigma_ms);
-  j["u_star_m_s"] = number_or_null(fit.stats.ustar_ms);
-  j["I_u"] = number_or_null(fit.stats.turbulence_intensity);
-  j["logrms_dex"] = number_or_null(fit.logrms_fit);
+  j["U_m_s"] = finite_or_null(fit.stats.mean_speed_ms);
+  j["sigma_u_m_s"] = finite_or_null(fit.stats.sigma_ms);
+  j["u_star_m_s"] = finite_or_null(fit.stats.ustar_ms);
+  j["I_u"] = finite_or_null(fit.stats.turbulence_intensity);
+  j["logrms_dex"] = finite_or_null(fit.logrms_fit);
   publish_record(mqtt::kFitTopic, j, config_.mqtt.retain_state);
   if (live) publish_state();
 }
@@ -148,16 +146,16 @@ json MqttBridge::state_json() const {
   j["wind_gust_m_s"] = last_3s_ms_.empty()
                            ? json()
                            : json(*std::max_element(last_3s_ms_.begin(), last_3s_ms_.end()));
-  j["temperature_C"] = last_sample_ ? number_or_null(last_sample_->temp_c) : json();
+  j["temperature_C"] = last_sample_ ? finite_or_null(last_sample_->temp_c) : json();
   j["samples"] = samples_;
   j["device"] = device_status_name(device_);
   if (model_stats_) {
     const double age_s = std::chrono::duration<double>(Clock::now() - model_at_).count();
-    j["mean_wind_speed_m_s"] = number_or_null(model_stats_->mean_speed_ms);
-    j["sigma_u_m_s"] = number_or_null(model_stats_->sigma_ms);
-    j["u_star_m_s"] = number_or_null(model_stats_->ustar_ms);
-    j["turbulence_intensity"] = number_or_null(model_stats_->turbulence_intensity);
-    j["turbulence_intensity_pct"] = number_or_null(100 * model_stats_->turbulence_intensity);
+    j["mean_wind_speed_m_s"] = finite_or_null(model_stats_->mean_speed_ms);
+    j["sigma_u_m_s"] = finite_or_null(model_stats_->sigma_ms);
+    j["u_star_m_s"] = finite_or_null(model_stats_->ustar_ms);
+    j["turbulence_intensity"] = finite_or_null(model_stats_->turbulence_intensity);
+    j["turbulence_intensity_pct"] = finite_or_null(100 * model_stats_->turbulence_intensity);
     j["model_age_s"] = std::round(age_s);
     j["fit_id"] = model_fit_id_ ? json(*model_fit_id_) : json();
   } else {

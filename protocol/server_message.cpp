@@ -13,11 +13,6 @@ json optional_json(const std::optional<std::int64_t>& v) {
   return v ? json(*v) : json(nullptr);
 }
 
-// A finite number, or null (NaN: not computable).
-json finite_or_null(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
 json model_object(const ModelInfo& m) {
   json o{{"source", m.is_default ? "default" : "fit"},
          {"preset", m.preset.empty() ? json(nullptr) : json(m.preset)},
@@ -70,6 +65,10 @@ json event(std::string_view name) {
 }
 
 }  // namespace
+
+json finite_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 std::string hello_json(const HelloInfo& h) {
   const Limits& l = h.limits;

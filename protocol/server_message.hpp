@@ -3,6 +3,7 @@
 // builders from plain value types; the daemon fills the structs, the server sends the strings.
 
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,6 +14,10 @@
 namespace windlog::protocol {
 
 inline constexpr int kProtocolVersion = 1;
+
+// A number as every JSON the daemon writes carries it: finite, or null where it is not
+// computable (NaN) or infinite (JSON has neither).
+nlohmann::json finite_or_null(double v);
 
 // What a fit knows about its own parameters (section 5, keys "std_error", "identified",
 // "prior"): posterior 1-sigma (NaN where not computable), whether the window determined each
