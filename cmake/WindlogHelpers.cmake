@@ -14,7 +14,11 @@ if(WINDLOG_CCACHE)
     # checkout to relative ones, and the debug info names the build folder relative to it.
     # (The only absolute paths left on command lines are in tests/paths.cpp and windlogd's
     # main, which are small.)
-    set(launcher env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${WINDLOG_CCACHE_PROGRAM})
+    # CCACHE_NOHASHDIR: the build folder is not hashed either, so that build trees with the
+    # same flags (the asan and fuzz presets' libraries) share objects; their line tables name
+    # sources relative to the checkout, not to the build folder.
+    set(launcher env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+      ${WINDLOG_CCACHE_PROGRAM})
     set(CMAKE_C_COMPILER_LAUNCHER ${launcher})
     set(CMAKE_CXX_COMPILER_LAUNCHER ${launcher})
     add_compile_options(-fdebug-prefix-map=${PROJECT_SOURCE_DIR}=.)
@@ -110,13 +114,19 @@ function(windlog_tsan_skip_ifunc_sources)
   endforeach()
 endfunction()
 
-# libFuzzer (fuzz preset, fuzz/): every library gets coverage instrumentation plus ASan+UBSan;
-# only the fuzz executables link the libFuzzer driver (-fsanitize=fuzzer in fuzz/).
+# libFuzzer (fuzz preset, fuzz/): every library gets ASan+UBSan with exactly the asan preset's
+# flags, so that ccache serves the libraries the fuzzers only link (wind/, for the config
+# parser's checks) from the ASan build's objects. Coverage instrumentation (fuzzer-no-link) goes
+# only on the libraries whose parsers are fuzzed, in fuzz/; only the fuzz executables link the
+# libFuzzer driver (-fsanitize=fuzzer).
 if(WINDLOG_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "WINDLOG_FUZZ needs clang (cmake --preset fuzz uses clang++-14)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+  if(WINDLOG_SANITIZE)
+    message(FATAL_ERROR "WINDLOG_FUZZ already builds with ASan+UBSan; leave WINDLOG_SANITIZE off")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

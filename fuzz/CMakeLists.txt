@@ -9,6 +9,13 @@ set(fuzz_targets
   config:windlog_daemon_config
   mqtt_payload:windlog_mqtt)
 
+# Coverage feedback from the code under test: each fuzzed library and the common helpers its
+# parsers call. The rest (wind/, Beast's headers) is built exactly as in the asan preset.
+foreach(lib windlog_common windlog_lutron windlog_protocol windlog_store windlog_daemon_config
+    windlog_mqtt)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
+
 add_custom_target(windlog_fuzz)
 foreach(entry IN LISTS fuzz_targets)
   string(REPLACE ":" ";" parts ${entry})
@@ -16,6 +23,7 @@ foreach(entry IN LISTS fuzz_targets)
   list(GET parts 1 lib)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE ${lib} windlog_warnings)
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(windlog_fuzz fuzz_${name})
 endforeach()
