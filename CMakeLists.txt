@@ -16,6 +16,15 @@ option(WINDLOG_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; the fuzz 
 include(GNUInstallDirs)
 include(cmake/WindlogHelpers.cmake)
 
+# The version is written once, in project() above: common/version.hpp is generated from it into
+# the build folder. Only the sources that print it see that folder (windlog_version_sources(),
+# called beside them), so a new version recompiles those few files and nothing else.
+set(WINDLOG_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+configure_file(common/version.hpp.in ${WINDLOG_GENERATED_DIR}/common/version.hpp @ONLY)
+function(windlog_version_sources)
+  set_property(SOURCE ${ARGN} APPEND PROPERTY INCLUDE_DIRECTORIES ${WINDLOG_GENERATED_DIR})
+endfunction()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
@@ -56,3 +65,4 @@ if(WINDLOG_FUZZ)
   add_subdirectory(fuzz)
 endif()
 windlog_tsan_skip_ifunc_sources()
+include(cmake/Packaging.cmake)  # the Debian package (CPack) and the staged-install test

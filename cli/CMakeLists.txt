@@ -4,6 +4,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(windlog main.cpp store_cli.cpp prior_options.cpp box_session.cpp ${cli_sources})
 target_include_directories(windlog PRIVATE ${PROJECT_SOURCE_DIR})
+windlog_version_sources(main.cpp)  # --version
 target_link_libraries(windlog PRIVATE windlog_wind windlog_boxfile windlog_store windlog_lutron windlog_serial
   windlog_discovery CLI11::CLI11
   nlohmann_json::nlohmann_json fmt::fmt windlog_warnings)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "common/version.hpp"
 
 namespace {
 
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   using namespace windlog::cli;
   CLI::App app{"windlog: query, fit and synthesize wind records (windlogd)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("windlog 0.1.0"));
+  app.set_version_flag("--version", std::string("windlog " WINDLOG_VERSION));
   int rc = kExitOk;
 
   // ---- section: science ----------------------------------------------------------------------

@@ -19,6 +19,7 @@ add_subdirectory(server)
 set(core_sources app.cpp app_hooks.cpp api.cpp fit_json.cpp high_band.cpp ingest.cpp
   live_field.cpp live_model.cpp mqtt_bridge.cpp refit.cpp)
 list(TRANSFORM core_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+windlog_version_sources(${CMAKE_CURRENT_SOURCE_DIR}/api.cpp)  # kVersion
 windlog_module(windlog_daemon SOURCES ${core_sources}
   DEPS windlog_daemon_config windlog_daemon_server windlog_wind windlog_store windlog_serial
        windlog_discovery windlog_lutron nlohmann_json::nlohmann_json Threads::Threads)
@@ -28,6 +29,8 @@ target_link_libraries(windlogd PRIVATE windlog_daemon windlog_warnings)
 target_compile_definitions(windlogd PRIVATE
   WINDLOGD_INSTALL_WEB_ROOT="${CMAKE_INSTALL_FULL_DATADIR}/windlogd/web"
   WINDLOGD_SOURCE_WEB_ROOT="${PROJECT_SOURCE_DIR}/web")
-install(TARGETS windlogd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
+# In bin beside windlog, not sbin: the operator runs `windlogd --check-config` and --version
+# as any user; the unit names the installed path (systemd/CMakeLists.txt).
+install(TARGETS windlogd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 windlog_add_tests(NAME daemon_tests DEPS windlog_daemon)

@@ -3,10 +3,13 @@
 #include <charconv>
 #include <nlohmann/json.hpp>
 
+#include "common/version.hpp"
 #include "daemon/fit_json.hpp"
 #include "wind/models.hpp"
 
 namespace windlog::daemon {
+
+const char* const kVersion = "windlogd " WINDLOG_VERSION;
 
 namespace {
 

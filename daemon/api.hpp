@@ -20,7 +20,9 @@
 
 namespace windlog::daemon {
 
-inline constexpr const char* kVersion = "windlogd 0.1.0";
+// "windlogd MAJOR.MINOR.PATCH": --version, the hello's "server", /api/status "version" and the
+// MQTT discovery sw_version. Defined in api.cpp from the generated common/version.hpp.
+extern const char* const kVersion;
 inline constexpr std::size_t kMaxApiSampleRows = 100000;
 
 struct AppCounters {
