@@ -30,11 +30,13 @@ set(CPACK_PACKAGE_NAME windlogd)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_CONTACT "${WINDLOG_PACKAGE_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "wind station daemon for the Lutron AM-4204 anemometer")
-set(CPACK_PACKAGE_DESCRIPTION "windlogd records a Lutron AM-4204 hot-wire anemometer into \
-SQLite sessions, refits the Olesen turbulence spectrum as data arrive and streams a \
-synthesized 2-D wind field over a WebSocket to renderers, with a browser renderer, MQTT \
-publishing and a JSON API. The package also holds the command-line tool windlog and the meter \
-simulator am4204-sim.")
+# The extended description, in lines under 80 columns (CPack indents each for the control file).
+string(JOIN "\n" CPACK_PACKAGE_DESCRIPTION
+  "windlogd records a Lutron AM-4204 hot-wire anemometer into SQLite sessions,"
+  "refits the Olesen turbulence spectrum as data arrive, and streams a synthesized"
+  "2-D wind field over a WebSocket to renderers; a browser renderer, MQTT"
+  "publishing and a JSON API come with it. The package also holds the"
+  "command-line tool windlog and the meter simulator am4204-sim.")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # windlogd_<version>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
@@ -48,7 +50,6 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${PROJECT_SOURCE_DIR}/packaging/prerm ${PROJECT_SOURCE_DIR}/packaging/postrm)
 # Maintainer scripts 0755 and the other control files 0644, whatever the checkout's modes.
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
-set(CPACK_PACKAGE_FILE_NAME windlogd)  # only for generators other than DEB
 set(CPACK_OUTPUT_FILE_PREFIX ${PROJECT_BINARY_DIR})
 include(CPack)
 
