@@ -37,6 +37,9 @@ string(JOIN "\n" CPACK_PACKAGE_DESCRIPTION
   "2-D wind field over a WebSocket to renderers; a browser renderer, MQTT"
   "publishing and a JSON API come with it. The package also holds the"
   "command-line tool windlog and the meter simulator am4204-sim.")
+# The package's paths are the configured ones, which the unit and windlogd's web root name
+# (cpack in a build for /usr/local makes a /usr/local package, not a broken /usr one).
+set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # windlogd_<version>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
