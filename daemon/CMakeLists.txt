@@ -1,7 +1,8 @@
 # windlogd. Libraries follow the data path; Beast is confined to server/.
 #   windlog_daemon_base: config, logging, sd_notify
 #   server/    listener, HTTP, WebSocket sessions, stream hub, static files
-#   windlog_daemon: ingest, refit, live field, app wiring; windlogd_main.cpp is the executable
+#   windlog_daemon: ingest (serial or --replay), refit, live field, app wiring; windlogd_main.cpp
+#   is the executable
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
 windlog_module(windlog_daemon_base
@@ -16,8 +17,9 @@ windlog_module(windlog_daemon_config
 add_subdirectory(server)
 
 # The daemon's core: ingest, refit, live field, API and wiring.
-set(core_sources app.cpp app_hooks.cpp api.cpp fit_json.cpp high_band.cpp ingest.cpp
-  live_field.cpp live_model.cpp mqtt_bridge.cpp refit.cpp)
+set(core_sources app.cpp app_hooks.cpp app_replay.cpp api.cpp fit_json.cpp high_band.cpp
+  ingest.cpp live_field.cpp live_model.cpp mqtt_bridge.cpp refit.cpp replay_file.cpp
+  replay_source.cpp)
 list(TRANSFORM core_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 windlog_module(windlog_daemon SOURCES ${core_sources}
   DEPS windlog_daemon_config windlog_daemon_server windlog_wind windlog_store windlog_serial

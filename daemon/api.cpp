@@ -225,6 +225,7 @@ std::string status_json(const StationSnapshot& s) {
          {"client_errors", s.server.client_errors},
          {"low_band_ms", s.low_band_ms},
          {"ingest", s.ingest},
+         {"replay", s.replay},
          {"mqtt", s.mqtt}};
   if (s.store) {
     j["store"] = {{"flushes_ok", s.store->flushes_ok},

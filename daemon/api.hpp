@@ -55,6 +55,7 @@ struct StationSnapshot {
   double low_band_ms = 0;
   double lowband_delay_s = 0;
   nlohmann::json ingest = nlohmann::json::object();  // Ingest::counters_json()
+  nlohmann::json replay;                             // Ingest::replay_json(); null: a port
   nlohmann::json mqtt = {{"enabled", false}};        // MqttBridge::status_json()
   std::optional<store::WriterCounters> store;        // unset while no store is open
   std::size_t store_pending = 0;                     // samples buffered, not yet committed

@@ -33,10 +33,12 @@ store::EventKind event_kind(DeviceStatus s) {
 
 }  // namespace
 
-App::App(boost::asio::io_context& io, Invocation invocation, std::string default_web_root)
+App::App(boost::asio::io_context& io, Invocation invocation, std::string default_web_root,
+         std::shared_ptr<const ReplayData> replay)
     : io_(io),
       invocation_(std::move(invocation)),
       default_web_root_(std::move(default_web_root)),
+      replay_(std::move(replay)),
       config_(invocation_.config),
       signals_(io, SIGTERM, SIGINT, SIGHUP),
       flush_timer_(io),
@@ -60,8 +62,10 @@ Expected<void, std::string> App::start() {
     log::warning("store", "session recovery: {}", rec.error().describe());
   }
   store::SessionInfo info;
-  info.started_ms = unix_time_ms();
-  info.device_path = config_.device.port;
+  // A replayed session starts at its first sample, as an imported one does.
+  info.started_ms = replay_ ? replay_->first_t_ms() : unix_time_ms();
+  info.device_path = replay_ ? "replay:" + replay_->path : config_.device.port;
+  session_started_ms_ = info.started_ms;
   info.site = config_.site.name;
   info.height_m = config_.site.height_m;
   info.roughness_m = config_.site.roughness_m;
@@ -105,6 +109,7 @@ Expected<void, std::string> App::start() {
       [this](DeviceStatus st, const std::string& port, const std::string& detail) {
         on_device(st, port, detail);
       });
+  if (replay_) attach_replay();
   ingest_->start();
 
   wait_signals();
@@ -369,7 +374,9 @@ void App::shutdown() {
   signals_.cancel(ignored);
   if (store_) {
     if (auto r = store_->flush(); !r) log::error("store", "final flush: {}", r.error().describe());
-    const std::int64_t end_ms = std::max(unix_time_ms(), last_sample_ms_);
+    // A replayed session ends at its last sample (its clock is not the wall clock).
+    const std::int64_t end_ms = replay_ ? std::max(session_started_ms_, last_sample_ms_)
+                                        : std::max(unix_time_ms(), last_sample_ms_);
     if (auto r = store_->close_session(session_, end_ms); !r) {
       log::error("store", "closing session {}: {}", session_, r.error().describe());
     } else {

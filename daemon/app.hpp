@@ -7,6 +7,8 @@
 //   server (HTTP, JSON API, WebSocket hub) <- live field frames
 //   signals: SIGTERM/SIGINT flush, close the session and leave the loop (exit 0); SIGHUP reloads
 //   sd_notify: READY=1 once the store is open and the port listens, WATCHDOG=1, STATUS=.
+//   --replay: ingest reads a loaded ReplayData instead of the port (app_replay.cpp); the
+//   session spans the replayed samples, and with --exit-at-end the end shuts down as SIGTERM.
 
 #include "common/net.hpp"
 
@@ -35,7 +37,9 @@ namespace windlog::daemon {
 
 class App : public server::ServerHooks {
  public:
-  App(boost::asio::io_context& io, Invocation invocation, std::string default_web_root);
+  // replay: the --replay file, loaded and checked (load_replay); null to read device.port.
+  App(boost::asio::io_context& io, Invocation invocation, std::string default_web_root,
+      std::shared_ptr<const ReplayData> replay = {});
   ~App() override;
 
   // Opens the store and session, starts the field, the server and ingest, then READY=1.
@@ -49,6 +53,8 @@ class App : public server::ServerHooks {
  private:
   void on_sample(const lutron::Sample& s);
   void on_device(DeviceStatus status, const std::string& port, const std::string& detail);
+  void attach_replay();  // app_replay.cpp
+  void on_replay_end();
   void maybe_refit();
   void on_refit(RefitOutcome outcome);
   // A refit that leaves the live model in place: counted in counter, logged, recorded as a
@@ -68,9 +74,11 @@ class App : public server::ServerHooks {
   boost::asio::io_context& io_;
   Invocation invocation_;
   std::string default_web_root_;
+  std::shared_ptr<const ReplayData> replay_;
   Config config_;
   std::optional<store::Store> store_;
   store::SessionId session_ = 0;
+  std::int64_t session_started_ms_ = 0;
   std::unique_ptr<StoreApi> store_api_;
   LiveModel model_;
   std::unique_ptr<LiveField> field_;

@@ -35,7 +35,10 @@ StationSnapshot App::snapshot() const {
     s.low_band_ms = field_->low_band_ms();
     s.lowband_delay_s = field_->lowband_delay_s();
   }
-  if (ingest_) s.ingest = ingest_->counters_json();
+  if (ingest_) {
+    s.ingest = ingest_->counters_json();
+    s.replay = ingest_->replay_json();
+  }
   if (mqtt_) {
     s.mqtt = mqtt_->status_json();
   } else if (config_.mqtt.enabled()) {

@@ -56,7 +56,15 @@ po::options_description cli_description() {
   const std::string config_help = std::string("config file (default ") + kDefaultConfigPath + ")";
   d.add_options()("help,h", "print this help")("version", "print the version")(
       "config", po::value<std::string>(), config_help.c_str())(
-      "check-config", "validate the configuration and exit");
+      "check-config", "validate the configuration (and the --replay file) and exit");
+  d.add_options()("replay", po::value<std::string>(),
+                  "read a capture (.bin: raw meter bytes) or a samples CSV (.csv) instead of "
+                  "the serial port")(
+      "speed", po::value<std::string>(),
+      "replay speed: 1 real time (default), X times faster, 0 as fast as possible")(
+      "replay-start", po::value<std::string>(),
+      "replay clock origin, epoch ms or ISO-8601 UTC (default: start-up, whole second)")(
+      "exit-at-end", "exit 0 once the replay has been stored (default: keep serving)");
   for (const auto& a : aliases()) {
     d.add_options()(a.flag, po::value<std::string>(), a.help.c_str());
   }
@@ -69,6 +77,8 @@ class Source {
  public:
   Source(po::variables_map cli, po::variables_map file)
       : cli_(std::move(cli)), file_(std::move(file)), aliases_(aliases()) {}
+
+  const po::variables_map& cli() const { return cli_; }
 
   std::optional<std::string> get(const std::string& key) const {
     for (const auto& a : aliases_) {
@@ -143,6 +153,41 @@ Expected<void, ConfigError> resolve(const Source& src, bool terrain_read, Config
   return {};
 }
 
+// --replay and its companions: command line only (a replay is a run, not a station's setup).
+Expected<void, ConfigError> read_replay_flags(const po::variables_map& cli, ReplayOptions& r) {
+  auto text = [&](const char* flag) {
+    return cli.count(flag) ? std::optional(cli[flag].as<std::string>()) : std::nullopt;
+  };
+  if (auto path = text("replay")) {
+    if (path->empty()) return unexpected(invalid("--replay: empty file name"));
+    r.path = *path;
+  }
+  for (const char* flag : {"speed", "replay-start", "exit-at-end"}) {
+    if (cli.count(flag) && !r.enabled()) {
+      return unexpected(
+          ConfigError{ConfigErrorCode::kUsage, std::string("--") + flag + " needs --replay FILE"});
+    }
+  }
+  if (auto speed = text("speed")) {
+    double v = 0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(*speed, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != speed->size() || !(v >= 0 && v <= kMaxReplaySpeed)) {
+      return unexpected(invalid("--speed: \"" + *speed + "\" is not a number in [0, " +
+                                std::to_string(static_cast<long long>(kMaxReplaySpeed)) +
+                                "] (0: as fast as possible)"));
+    }
+    r.speed = v;
+  }
+  if (auto start = text("replay-start")) r.start = *start;
+  r.exit_at_end = cli.count("exit-at-end") > 0;
+  return {};
+}
+
 Expected<Config, ConfigError> build(const Source& src, std::string config_path,
                                     const std::string& default_web_root) {
   Config c;
@@ -162,6 +207,7 @@ Expected<Config, ConfigError> build(const Source& src, std::string config_path,
     if (const auto text = src.get(o.key)) WINDLOG_TRY(bind_option(o, *text, c));
   }
   WINDLOG_TRY(resolve(src, terrain_read, c));
+  WINDLOG_TRY(read_replay_flags(src.cli(), c.device.replay));
   return c;
 }
 

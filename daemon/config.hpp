@@ -4,6 +4,8 @@
 // same dotted names work on the command line (--server.max_clients=8), and the common ones have
 // short aliases (--port, --db, --listen, --height, --roughness, --terrain, --site,
 // --sample-clock). Precedence: alias flag > dotted flag > config file > built-in default.
+// --replay FILE, --speed X, --replay-start T and --exit-at-end are command-line only and fill
+// device.replay (daemon/replay_options.hpp); the file itself is read by load_replay().
 
 #include <cstdint>
 #include <optional>

@@ -187,6 +187,15 @@ TEST_F(ConfigTest, EveryBadValueIsNamed) {
       {"", {"--fit.forgetting", "0"}, "fit.forgetting"},
       {"", {"--fit.forgetting", "1.5"}, "fit.forgetting"},
       {"", {"--fit.sequential", "sometimes"}, "fit.sequential"},
+      {"", {"--speed", "2"}, "--speed needs --replay FILE"},
+      {"", {"--exit-at-end"}, "--exit-at-end needs --replay FILE"},
+      {"", {"--replay-start", "0"}, "--replay-start needs --replay FILE"},
+      {"", {"--replay", ""}, "--replay: empty file name"},
+      {"", {"--replay", "a.bin", "--speed=-1"}, "--speed: \"-1\""},
+      {"", {"--replay", "a.bin", "--speed", "fast"}, "--speed: \"fast\""},
+      {"", {"--replay", "a.bin", "--speed", "2x"}, "--speed: \"2x\""},
+      {"", {"--replay", "a.bin", "--speed", "nan"}, "--speed: \"nan\""},
+      {"", {"--replay", "a.bin", "--speed", "1e7"}, "--speed: \"1e7\""},
   };
   for (const auto& c : cases) {
     write(c.file);
@@ -195,6 +204,31 @@ TEST_F(ConfigTest, EveryBadValueIsNamed) {
     EXPECT_NE(inv.error().message.find(c.names), std::string::npos)
         << c.names << ": " << inv.error().message;
   }
+}
+
+// --replay and its companions reach device.replay; without them no replay is asked for.
+TEST_F(ConfigTest, ReplayFlagsFillTheReplayOptions) {
+  write("");
+  auto none = parse({});
+  ASSERT_TRUE(none) << none.error().message;
+  EXPECT_FALSE(none->config.device.replay.enabled());
+  auto plain = parse({"--replay", "capture.bin"});
+  ASSERT_TRUE(plain) << plain.error().message;
+  EXPECT_EQ(plain->config.device.replay.path, "capture.bin");
+  EXPECT_EQ(plain->config.device.replay.speed, 1.0);
+  EXPECT_FALSE(plain->config.device.replay.exit_at_end);
+  EXPECT_EQ(plain->config.device.replay.start, "");
+  auto all = parse({"--replay", "bug.csv", "--speed", "0", "--exit-at-end", "--replay-start",
+                    "2025-12-13T03:26:00Z"});
+  ASSERT_TRUE(all) << all.error().message;
+  const ReplayOptions& r = all->config.device.replay;
+  EXPECT_EQ(r.path, "bug.csv");
+  EXPECT_EQ(r.speed, 0.0);
+  EXPECT_TRUE(r.exit_at_end);
+  EXPECT_EQ(r.start, "2025-12-13T03:26:00Z");
+  auto fast = parse({"--replay", "x.bin", "--speed", "12.5"});
+  ASSERT_TRUE(fast) << fast.error().message;
+  EXPECT_EQ(fast->config.device.replay.speed, 12.5);
 }
 
 // The live refit's prior: the terrain's Table 3 case by default, Kaimal where none, or as given.

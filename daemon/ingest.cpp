@@ -36,10 +36,27 @@ Ingest::~Ingest() {
   poll_timer_.cancel();
   retry_timer_.cancel();
   if (transport_) transport_->stop();
+  if (replay_) replay_->stop();
+}
+
+void Ingest::use_replay(std::shared_ptr<const ReplayData> data, std::function<bool()> hold,
+                        std::function<void()> on_end) {
+  replay_data_ = std::move(data);
+  replay_hold_ = std::move(hold);
+  replay_end_ = std::move(on_end);
+  // A capture has no time stamps: the k-th speed reading is the k-th second of the replay clock.
+  lutron::ReducerOptions r = reducer_options(options_);
+  r.clock = lutron::SampleClock::kFrames;
+  reducer_ = lutron::Reducer(r);
 }
 
 void Ingest::start() {
   running_ = true;
+  if (replay_data_) {
+    // No poll: the replay completes its seconds itself, on its own clock.
+    open_replay();
+    return;
+  }
   open_transport();
   schedule_poll();
 }
@@ -51,10 +68,16 @@ void Ingest::stop() {
   retry_timer_.cancel();
   if (transport_) transport_->stop();
   transport_.reset();
+  if (replay_) replay_->stop();
   emit(reducer_.flush(unix_time_ms()));
 }
 
 void Ingest::reopen(IngestOptions options) {
+  if (replay_data_) {
+    log::notice("ingest", "reload: the replay of {} goes on (a replay is not reopened)",
+                replay_data_->path);
+    return;
+  }
   stop();
   const bool clock_changed = options.clock != options_.clock;
   options_ = std::move(options);
@@ -91,6 +114,36 @@ void Ingest::open_transport() {
   log::info("ingest", "reading {} ({} clock)", port_path_,
             lutron::sample_clock_name(options_.clock));
   transport_->start();
+}
+
+void Ingest::open_replay() {
+  port_path_ = "replay:" + replay_data_->path;
+  ReplaySinks sinks;
+  sinks.on_reading = [this](const lutron::Reading& r, std::int64_t t_ms) {
+    if (running_) emit(reducer_.add(r, t_ms));
+  };
+  sinks.on_sample = [this](const lutron::Sample& s) {
+    if (running_) emit(s);
+  };
+  sinks.hold = replay_hold_;
+  sinks.on_drained = [this] {
+    if (running_) emit(reducer_.flush(0));  // the frames clock closes at its own time
+  };
+  sinks.on_end = [this] {
+    if (!running_) return;
+    on_status_(DeviceStatus::kDisconnected, port_path_,
+               fmt::format("replay finished: {} samples", counters_.samples));
+    if (replay_end_) replay_end_();
+  };
+  replay_ =
+      std::make_unique<ReplaySource>(io_, replay_data_, options_.replay.speed, std::move(sinks));
+  const double speed = options_.replay.speed;
+  log::info("ingest", "replaying {}", describe_replay(*replay_data_));
+  on_status_(
+      DeviceStatus::kConnected, port_path_,
+      fmt::format("replaying {} {} at {}", replay_format_name(replay_data_->format),
+                  replay_data_->path, speed > 0 ? fmt::format("speed {:g}", speed) : "full speed"));
+  replay_->start();
 }
 
 void Ingest::on_reading(const serial::TimedReading& r) {
@@ -137,7 +190,14 @@ nlohmann::json Ingest::counters_json() const {
   nlohmann::json j;
   j["samples"] = counters_.samples;
   j["port_resolve_failures"] = counters_.port_resolve_failures;
-  if (transport_) {
+  if (replay_) {
+    const bool capture = replay_data_->format == ReplayFormat::kCapture;
+    j["connects"] = 1;
+    j["disconnects"] = replay_->done() ? 1 : 0;
+    j["open_failures"] = 0;
+    j["bytes_read"] = capture ? replay_->position() : 0;
+    j["frames"] = nlohmann::json::parse(lutron::counters_json(replay_->frame_counters()));
+  } else if (transport_) {
     const auto t = transport_->counters();
     j["connects"] = t.connects;
     j["disconnects"] = t.disconnects;
@@ -150,6 +210,10 @@ nlohmann::json Ingest::counters_json() const {
   j["temperature_readings"] = rc.temperature_readings;
   j["late_dropped"] = rc.late_dropped;
   return j;
+}
+
+nlohmann::json Ingest::replay_json() const {
+  return replay_ ? replay_->status_json() : nlohmann::json();
 }
 
 }  // namespace windlog::daemon

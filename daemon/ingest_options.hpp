@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "daemon/replay_options.hpp"
 #include "drivers/lutron/reducer.hpp"
 
 namespace windlog::daemon {
@@ -12,6 +13,7 @@ struct IngestOptions {
   std::string port = "auto";  // a device path, or "auto" for discovery at every (re)open
   lutron::SampleClock clock = lutron::SampleClock::kHost;
   double silence_s = 5;  // no frame for this long: a "silent" device event
+  ReplayOptions replay;  // --replay: a recorded input instead of the port (command line only)
 };
 
 }  // namespace windlog::daemon

@@ -44,6 +44,8 @@ class Refitter {
   // new_samples: the samples of `speeds` that were not in the previous submitted window.
   bool submit(std::vector<double> speeds, std::size_t new_samples, std::int64_t start_ms,
               std::int64_t end_ms, Done done);
+  // A fit is running (its outcome not yet handled on the loop).
+  bool busy() const { return busy_; }
 
  private:
   boost::asio::io_context& loop_;
