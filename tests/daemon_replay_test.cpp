@@ -60,7 +60,7 @@ std::vector<lutron::Sample> decoded_samples(const fs::path& capture) {
   return out;
 }
 
-struct Run {
+struct ReplayRun {
   TempDir tmp;
   fs::path db = tmp.path() / "windlog.db";
   fs::path log = tmp.path() / "windlogd.log";
@@ -87,7 +87,7 @@ bool same_temp(double a, double b) {
 
 TEST(DaemonReplay, AGoldenCaptureStoresWhatTheDecoderGives) {
   const fs::path capture = kCaptures / "sim-case3-kmh-faults.bin";
-  Run run;
+  ReplayRun run;
   run.start({"--replay", capture.string(), "--speed", "0", "--replay-start",
              std::to_string(kStartMs), "--exit-at-end"});
   ASSERT_EQ(run.daemon->wait_exit(20s), 0) << run.output();
@@ -126,14 +126,11 @@ std::string export_csv(std::vector<store::SampleRow>& rows) {
   std::string text = "t_ms,speed_ms,temp_c,unit,flags\n";
   std::int64_t t = kStartMs;
   for (int i = 0; i < 300; ++i) {
-    store::SampleRow r;
     t += i % 50 == 49 ? 7000 : 1000;
-    r.t_ms = t;
-    r.speed_ms = 4.0 + 1.5 * std::sin(0.37 * i) + 0.25 * std::sin(2.9 * i + 1);
-    r.temp_c = i % 7 == 3 ? std::nan("") : 12.5 + 0.01 * i;
-    r.unit_code = i % 11 == 0 ? "0C" : "08";
-    r.flags = static_cast<std::uint32_t>(i % 5 == 0 ? 2 : 0);
-    rows.push_back(r);
+    const store::SampleRow& r = rows.emplace_back(store::SampleRow{
+        t, 4.0 + 1.5 * std::sin(0.37 * i) + 0.25 * std::sin(2.9 * i + 1),
+        i % 7 == 3 ? std::nan("") : 12.5 + 0.01 * i, std::string(i % 11 == 0 ? "0C" : "08"),
+        static_cast<std::uint32_t>(i % 5 == 0 ? 2 : 0)});
     char buf[128];
     std::snprintf(buf, sizeof buf, "%lld,%.17g,", static_cast<long long>(r.t_ms), r.speed_ms);
     text += buf;
@@ -147,7 +144,7 @@ std::string export_csv(std::vector<store::SampleRow>& rows) {
 }
 
 TEST(DaemonReplay, ACsvIsStoredRowForRowAndEveryWindowIsFitted) {
-  Run run;
+  ReplayRun run;
   std::vector<store::SampleRow> want;
   const fs::path csv = run.tmp.path() / "bug-report.csv";
   std::ofstream(csv) << export_csv(want);
@@ -175,7 +172,7 @@ TEST(DaemonReplay, ACsvIsStoredRowForRowAndEveryWindowIsFitted) {
 
 TEST(DaemonReplay, AtTheEndTheDaemonKeepsServingAndSaysTheReplayIsDone) {
   const fs::path capture = kCaptures / "sim-case3-kmh-faults.bin";
-  Run run;
+  ReplayRun run;
   run.start({"--replay", capture.string(), "--speed", "0"});
   std::optional<nlohmann::json> status;
   ASSERT_TRUE(wait_until(
@@ -231,7 +228,7 @@ TEST(DaemonReplay, CheckConfigReadsTheReplayFile) {
     EXPECT_NE(read_file(log).find(c.want), std::string::npos) << read_file(log);
   }
   // Not --check-config: the same refusal, before any database is made.
-  Run run;
+  ReplayRun run;
   run.start({"--replay", bad.string()});
   EXPECT_EQ(run.daemon->wait_exit(10s), 2);
   EXPECT_NE(run.output().find(bad.string() + ":3:"), std::string::npos) << run.output();
