@@ -51,10 +51,14 @@ void ReplaySource::wait_then(Clock::duration d, void (ReplaySource::*next)()) {
 void ReplaySource::step() {
   for (int n = 0; n < kBatchItems; ++n) {
     if (stopped_) return;
-    if (!pending_ && !fetch()) return finish();
+    if (!pending_ && !fetch()) {
+      finish();
+      return;
+    }
     if (sinks_.hold && sinks_.hold()) {
       held_ = true;
-      return wait_then(kHoldPoll, &ReplaySource::step);
+      wait_then(kHoldPoll, &ReplaySource::step);
+      return;
     }
     const auto now = Clock::now();
     if (held_) {
@@ -72,7 +76,10 @@ void ReplaySource::step() {
           *anchor_wall_ +
           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(
               static_cast<double>(pending_->t_ms - anchor_t_ms_) / speed_));
-      if (due > now) return wait_then(due - now, &ReplaySource::step);
+      if (due > now) {
+        wait_then(due - now, &ReplaySource::step);
+        return;
+      }
     }
     const Item item = std::move(*pending_);
     pending_.reset();
@@ -129,7 +136,10 @@ void ReplaySource::finish() {
 
 void ReplaySource::end_when_released() {
   if (stopped_) return;
-  if (sinks_.hold && sinks_.hold()) return wait_then(kHoldPoll, &ReplaySource::end_when_released);
+  if (sinks_.hold && sinks_.hold()) {
+    wait_then(kHoldPoll, &ReplaySource::end_when_released);
+    return;
+  }
   done_ = true;
   if (sinks_.on_end) sinks_.on_end();
 }
