@@ -58,8 +58,8 @@ po::options_description cli_description() {
       "config", po::value<std::string>(), config_help.c_str())(
       "check-config", "validate the configuration (and the --replay file) and exit");
   d.add_options()("replay", po::value<std::string>(),
-                  "read a capture (.bin: raw meter bytes) or a samples CSV (.csv) instead of "
-                  "the serial port")(
+                  "read FILE instead of the serial port: a samples CSV if it ends in .csv, "
+                  "else a capture (raw meter bytes)")(
       "speed", po::value<std::string>(),
       "replay speed: 1 real time (default), X times faster, 0 as fast as possible")(
       "replay-start", po::value<std::string>(),
