@@ -356,7 +356,7 @@ void App::reload() {
       log::error("daemon", "reload: store.max_page_count: {}", cap.error().describe());
     }
   }
-  log::notice("daemon", "reload: reopening the device ({})", config_.device.port);
+  if (!replay_) log::notice("daemon", "reload: reopening the device ({})", config_.device.port);
   ingest_->reopen(config_.device);
   notify::ready();
 }
