@@ -11,6 +11,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <fstream>
@@ -134,8 +135,15 @@ int run_subscribe(const SubscribeOptions& opt) {
   }
   const auto grid = parse_pair<int>(opt.grid);
   const auto spacing = parse_pair<double>(opt.spacing_m);
-  if (!grid || !spacing) {
-    std::cerr << "windlog subscribe: --grid is NXxNY (e.g. 16x16), --spacing DX[xDY] in m\n";
+  // The ranges the server checks whatever its limits; the upper ones (max_nx ...) are its own,
+  // and a subscribe beyond them comes back as bad_field, also exit 2.
+  const bool grid_ok = grid && grid->first >= 1 && grid->second >= 1;
+  const bool spacing_ok = spacing && std::isfinite(spacing->first) && spacing->first > 0 &&
+                          std::isfinite(spacing->second) && spacing->second > 0;
+  if (!grid_ok || !spacing_ok) {
+    std::cerr << "windlog subscribe: --grid is NXxNY with NX, NY >= 1 (e.g. 16x16), --spacing "
+                 "DX[xDY] in m, > 0; got --grid "
+              << opt.grid << " --spacing " << opt.spacing_m << "\n";
     return kExitUsage;
   }
   protocol::SubscribeRequest sub;
@@ -181,7 +189,9 @@ int run_subscribe(const SubscribeOptions& opt) {
         const json msg = json::parse(text, nullptr, false);
         if (!msg.is_discarded() && msg.value("type", "") == "error") {
           std::cerr << "windlog subscribe: server error: " << text << "\n";
-          return kExitFailure;
+          // bad_field: the server refused one of our options (bad input); anything else
+          // (unauthorized, limit, ...) is a failure of the run.
+          return msg.value("code", "") == "bad_field" ? kExitUsage : kExitFailure;
         }
         if (opt.json) {
           std::cout << text << "\n";

@@ -144,5 +144,68 @@ TEST(ApiGet, SessionFitsCarryStdErrorsThePriorAndWhatWasIdentified) {
   EXPECT_TRUE(o["gm_se"].is_null());
 }
 
+// docs/protocol.md section 10: a parameter without the documented syntax is 400; a well-formed
+// session id that names no session is 404; a range that selects nothing is 200, empty.
+TEST(ApiGet, ParametersAreCheckedBySyntaxThenLookedUp) {
+  store::testing::ScratchDir dir;
+  const std::string path = dir.file("w.db");
+  store::SessionId id = 0;
+  {
+    auto s = store::Store::open(path);
+    ASSERT_TRUE(s) << s.error().describe();
+    auto opened = s->open_session({0, "/dev/ttyUSB0", "", "", "site", 3, 0.3, "suburban", ""});
+    ASSERT_TRUE(opened) << opened.error().describe();
+    id = *opened;
+    for (std::int64_t t_ms : {1000, 2000, 3000}) {
+      ASSERT_TRUE(s->append(id, store::SampleRow{t_ms, 3.5, store::kNoTemperature, "08", 0}));
+    }
+    ASSERT_TRUE(s->flush());
+  }
+  const Config config;
+  StoreApi store_api(path);
+  const std::string sid = std::to_string(id);
+  using Query = std::map<std::string, std::string>;
+  struct Case {
+    const char* legend;
+    std::string path;
+    Query query;
+    unsigned status;
+    std::size_t rows;  // t_ms entries of a 200 /samples answer
+  };
+  const Case cases[] = {
+      {"id not a number", "/api/sessions/abc", {}, 400, 0},
+      {"id fractional", "/api/sessions/1.5", {}, 400, 0},
+      {"id beyond 64 bits", "/api/sessions/99999999999999999999", {}, 400, 0},
+      {"id empty", "/api/sessions//fits", {}, 400, 0},
+      {"id negative", "/api/sessions/-1", {}, 404, 0},
+      {"id unknown", "/api/sessions/999999/samples", {}, 404, 0},
+      {"unknown sub-path", "/api/sessions/" + sid + "/nothing", {}, 404, 0},
+      {"from not integer", "/api/sessions/" + sid + "/samples", Query{{"from", "1.5"}}, 400, 0},
+      {"to ISO text", "/api/sessions/" + sid + "/samples", Query{{"to", "2025-01-01"}}, 400, 0},
+      {"all samples", "/api/sessions/" + sid + "/samples", {}, 200, 3},
+      {"from <= t < to", "/api/sessions/" + sid + "/samples",
+       Query{{"from", "2000"}, {"to", "3000"}}, 200, 1},
+      {"from > to", "/api/sessions/" + sid + "/samples", Query{{"from", "3000"}, {"to", "1000"}},
+       200, 0},
+      {"from == to", "/api/sessions/" + sid + "/samples", Query{{"from", "2000"}, {"to", "2000"}},
+       200, 0},
+      {"unknown parameter ignored", "/api/sessions/" + sid + "/samples", Query{{"limit", "x"}}, 200,
+       3},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.legend);
+    const auto r = api_get(snapshot(config), store_api, c.path, c.query);
+    EXPECT_EQ(r.status, c.status) << r.body;
+    const json j = json::parse(r.body);
+    if (c.status != 200) {
+      EXPECT_TRUE(j["error"].is_string()) << r.body;
+    } else {
+      EXPECT_EQ(j["t_ms"].size(), c.rows) << r.body;
+      EXPECT_EQ(j["speed_ms"].size(), c.rows) << r.body;
+      EXPECT_EQ(j["truncated"], false);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace windlog::daemon

@@ -2,6 +2,7 @@
 
 #include <csignal>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "common/clock.hpp"
 #include "daemon/log.hpp"
@@ -18,15 +19,18 @@ constexpr auto kStatusInterval = std::chrono::seconds(1);
 constexpr auto kExitGrace = std::chrono::seconds(3);
 constexpr auto kExitPoll = std::chrono::milliseconds(20);
 
-store::EventKind event_kind(DeviceStatus s) {
+// The store event of a device state change; none for reconnecting, which always follows the
+// disconnect that was recorded with its reason.
+std::optional<store::EventKind> event_kind(DeviceStatus s) {
   switch (s) {
     case DeviceStatus::kConnected:
       return store::EventKind::kConnect;
     case DeviceStatus::kSilent:
       return store::EventKind::kSilent;
     case DeviceStatus::kDisconnected:
-    case DeviceStatus::kReconnecting:
       return store::EventKind::kDisconnect;
+    case DeviceStatus::kReconnecting:
+      return std::nullopt;
   }
   return store::EventKind::kDisconnect;
 }
@@ -228,7 +232,8 @@ void App::on_device(DeviceStatus status, const std::string& port, const std::str
   log::write(level, "ingest",
              fmt::format("device {} {}: {}", port, device_status_name(status), detail));
   if (!changed && status != DeviceStatus::kConnected) return;  // retries repeat
-  record_event(event_kind(status), {{"port", port}, {"detail", detail}});
+  if (const auto kind = event_kind(status))
+    record_event(*kind, {{"port", port}, {"detail", detail}});
   if (server_) {
     server_->hub().publish_event(
         protocol::device_event_json(device_status_name(status), port, detail));

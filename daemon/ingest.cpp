@@ -103,8 +103,10 @@ void Ingest::on_status(const serial::StatusEvent& e) {
   DeviceStatus status = DeviceStatus::kConnected;
   switch (e.kind) {
     case serial::StatusKind::kConnected:
-    case serial::StatusKind::kRecovered:
       status = DeviceStatus::kConnected;
+      break;
+    case serial::StatusKind::kReconnecting:
+      status = DeviceStatus::kReconnecting;
       break;
     case serial::StatusKind::kSilent:
       status = DeviceStatus::kSilent;

@@ -12,9 +12,20 @@ ProtocolError bad_field(std::string field, std::string message) {
   return {ErrorCode::kBadField, std::move(field), std::move(message)};
 }
 
-std::string range_text(double lo, double hi) {
-  std::string text = "[";
-  text.append(json(lo).dump()).append(", ").append(json(hi).dump()).append("]");
+// A bound as a client wrote it: integral values without a fraction ("256", not "256.0"), others
+// in the shortest form that reads back exactly.
+std::string bound_text(double x) {
+  constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
+  if (std::isfinite(x) && x == std::trunc(x) && std::fabs(x) < kExactIntegers) {
+    return std::to_string(static_cast<std::int64_t>(x));
+  }
+  return json(x).dump();
+}
+
+// "[lo, hi]", or "(lo, hi]" when lo_open.
+std::string range_text(double lo, double hi, bool lo_open = false) {
+  std::string text = lo_open ? "(" : "[";
+  text.append(bound_text(lo)).append(", ").append(bound_text(hi)).append("]");
   return text;
 }
 
@@ -36,9 +47,7 @@ Expected<double, ProtocolError> number_field(const json& obj, const char* key,
                                              const std::string& path, double lo, double hi,
                                              bool lo_open) {
   const auto it = obj.find(key);
-  std::string rule = path + " must be a number in ";
-  rule.append(lo_open ? "(" : "[").append(json(lo).dump()).append(", ");
-  rule.append(json(hi).dump()).append("]");
+  const std::string rule = path + " must be a number in " + range_text(lo, hi, lo_open);
   if (it == obj.end()) return unexpected(bad_field(path, "missing " + path + "; " + rule));
   if (!it->is_number()) return unexpected(bad_field(path, rule));
   const double value = it->get<double>();

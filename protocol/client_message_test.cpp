@@ -97,6 +97,34 @@ TEST(ClientMessage, EveryBadMessageNamesItsProblem) {
   }
 }
 
+// Bounds are printed as a client writes them: integers without a fraction.
+TEST(ClientMessage, ErrorMessagesPrintBoundsExactly) {
+  const std::string grid = R"("grid":{"nx":1,"ny":1,"dx_m":1,"dy_m":1})";
+  struct Case {
+    const char* legend;
+    std::string text;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"nx too big",
+       R"({"type":"subscribe","grid":{"nx":999,"ny":1,"dx_m":1,"dy_m":1},"rate_hz":6})",
+       "grid.nx must be an integer in [1, 256]"},
+      {"ny missing", R"({"type":"subscribe","grid":{"nx":1,"dx_m":1,"dy_m":1},"rate_hz":6})",
+       "missing grid.ny; grid.ny must be an integer in [1, 64]"},
+      {"dx zero", R"({"type":"subscribe","grid":{"nx":1,"ny":1,"dx_m":0,"dy_m":1},"rate_hz":6})",
+       "grid.dx_m must be a number in (0, 1000]"},
+      {"rate too high", R"({"type":"subscribe",)" + grid + R"(,"rate_hz":61})",
+       "rate_hz must be a number in [1, 60]"},
+      {"height too low", R"({"type":"subscribe",)" + grid + R"(,"rate_hz":6,"height_m":0})",
+       "height_m must be a number in [0.01, 200]"},
+  };
+  for (const auto& c : cases) {
+    auto m = parse(c.text);
+    ASSERT_FALSE(m) << c.legend;
+    EXPECT_EQ(m.error().message, c.message) << c.legend;
+  }
+}
+
 TEST(ClientMessage, LimitsComeFromTheServer) {
   Limits tight;
   tight.max_nx = 8;

@@ -3,6 +3,8 @@
 // a pulled device is recorded while ingest resumes after the reconnect.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "store/store.hpp"
 #include "tests/harness.hpp"
 
@@ -106,6 +108,8 @@ TEST(DaemonIngest, PullingTheDeviceIsRecordedAndIngestResumes) {
                        {"--preset", "case1", "--speedup", "20", "--faults", "disconnect-every=40"},
                        {"--sample-clock", "frames"}))
       << st.daemon_log();
+  WsClient ws;  // hears the device events of the unplug
+  ASSERT_TRUE(ws.connect(st.port));
   std::optional<nlohmann::json> status;
   ASSERT_TRUE(wait_until(
       [&] {
@@ -123,6 +127,17 @@ TEST(DaemonIngest, PullingTheDeviceIsRecordedAndIngestResumes) {
       },
       10s, 100ms))
       << "ingest did not resume after the reconnect";
+  // The states of one outage, in order: disconnected (with the reason), reconnecting while the
+  // transport backs off, connected.
+  std::vector<std::string> states;
+  for (int i = 0; i < 200; ++i) {
+    const auto e = ws.read_json("event", 200ms);
+    if (!e) break;
+    if (e->value("event", "") == "device") states.push_back(e->value("status", ""));
+  }
+  const std::vector<std::string> outage{"disconnected", "reconnecting", "connected"};
+  EXPECT_NE(std::search(states.begin(), states.end(), outage.begin(), outage.end()), states.end())
+      << nlohmann::json(states).dump();
 
   st.daemon->signal(SIGTERM);
   ASSERT_EQ(st.daemon->wait_exit(10s), 0);

@@ -235,5 +235,17 @@ TEST_F(DaemonStream, SubscribeCliPrintsOneLinePerFrame) {
   EXPECT_EQ(fs::file_size(frames), 5 * protocol::field_frame_bytes(8, 4, 3));
 }
 
+// A grid beyond the server's limits is refused by the server (bad_field): bad input, exit 2,
+// like a grid the CLI itself refuses.
+TEST_F(DaemonStream, SubscribeCliExitsTwoWhenTheServerRefusesTheGrid) {
+  const fs::path out = tmp_->path() / "cli-refused.out";
+  Process cli(
+      {kWindlog, "subscribe", "ws://127.0.0.1:" + std::to_string(station_->port) + "/v1/stream",
+       "--grid", "999x1", "--count", "1"},
+      out);
+  EXPECT_EQ(cli.wait_exit(10s), 2) << read_file(out);
+  EXPECT_NE(read_file(out).find("\"grid.nx\""), std::string::npos) << read_file(out);
+}
+
 }  // namespace
 }  // namespace windlog::tests

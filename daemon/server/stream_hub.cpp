@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/clock.hpp"
+#include "daemon/server/tick_grid.hpp"
 #include "protocol/field_frame.hpp"
 
 namespace windlog::daemon::server {
@@ -27,8 +28,8 @@ struct StreamHub::Group {
   boost::asio::steady_timer timer;
   std::vector<const Subscriber*> members;
   std::uint64_t seq = 0;
-  Clock::time_point start;  // wall time of seq 0
-  double field_t0_s = 0;    // field time of seq 0
+  Clock::time_point start;       // wall time of seq 0
+  std::uint64_t first_tick = 0;  // grid index of seq 0 (tick_grid.hpp)
 };
 
 StreamHub::StreamHub(boost::asio::io_context& io, FrameSource& source) : io_(io), source_(source) {}
@@ -83,8 +84,11 @@ void StreamHub::subscribe(const std::shared_ptr<Subscriber>& who,
   auto& slot = groups_[key];
   if (!slot) {
     slot = std::make_unique<Group>(io_, key);
-    slot->start = Clock::now();
-    slot->field_t0_s = source_.field_time_s();
+    // Seq 0 is the next instant of the common grid, less than a period away.
+    const double now_s = source_.field_time_s();
+    slot->first_tick = first_tick_index(now_s, key.rate_hz);
+    const std::chrono::duration<double> wait(tick_time_s(slot->first_tick, key.rate_hz) - now_s);
+    slot->start = Clock::now() + std::chrono::duration_cast<Clock::duration>(wait);
     schedule(*slot);
   }
   slot->members.push_back(who.get());
@@ -127,7 +131,7 @@ void StreamHub::tick(Group& group) {
     group.seq += skip;
     counters_.ticks_skipped += skip;
   }
-  const double t_s = group.field_t0_s + period_s * static_cast<double>(group.seq);
+  const double t_s = tick_time_s(group.first_tick + group.seq, group.key.rate_hz);
   if (SharedFrame frame = source_.render(group.key, group.seq, t_s)) {
     ++counters_.frames_rendered;
     // Snapshot: delivering may not re-enter the hub, but a dead member is pruned afterwards.

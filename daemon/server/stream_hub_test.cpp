@@ -4,7 +4,13 @@
 
 #include <boost/asio/io_context.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstring>
+#include <map>
+#include <set>
+
+#include "common/clock.hpp"
+#include "daemon/server/tick_grid.hpp"
 
 namespace windlog::daemon::server {
 namespace {
@@ -81,6 +87,77 @@ TEST(StreamHub, RateIsKeptAndFieldTimeIsNominal) {
   std::uint64_t seq = 0;
   std::memcpy(&seq, a->frames.back()->data(), 8);
   EXPECT_NEAR(source.last_t_s, 100.0 + static_cast<double>(seq) / kRateHz, 1e-9);
+}
+
+// A field clock that runs in real time from an arbitrary origin, recording when each group's
+// frames were asked for.
+class ClockSource : public FrameSource {
+ public:
+  double field_time_s() const override { return kOffsetS + elapsed_s(epoch_); }
+  SharedFrame render(const GroupKey& key, std::uint64_t, double t_s) override {
+    times[key.grid.nx].push_back(t_s);
+    if (field_time_s() < t_s - 1e-6) ++early;
+    return std::make_shared<std::vector<std::byte>>(16);
+  }
+  static constexpr double kOffsetS = 12.345678;
+  MonotonicClock::time_point epoch_ = MonotonicClock::now();
+  std::map<int, std::vector<double>> times;  // by grid.nx
+  int early = 0;
+};
+
+TEST(StreamHub, GroupTicksShareOneTimeGrid) {
+  struct Case {
+    const char* name;
+    double rate_a_hz, rate_b_hz;
+  };
+  for (const Case& c :
+       {Case{"same rate", 40, 40}, Case{"half rate", 40, 20}, Case{"fractional rate", 15, 7.5}}) {
+    SCOPED_TRACE(c.name);
+    boost::asio::io_context io;
+    ClockSource source;
+    StreamHub hub(io, source);
+    auto a = std::make_shared<FakeSubscriber>();
+    auto b = std::make_shared<FakeSubscriber>();
+    hub.subscribe(a, sub(4, c.rate_a_hz));
+    io.run_for(37ms);  // b starts off a's grid by an arbitrary fraction of a period
+    hub.subscribe(b, sub(8, c.rate_b_hz));
+    io.run_for(500ms);
+    hub.stop();
+    EXPECT_EQ(source.early, 0) << "a frame was rendered before its instant";
+    const auto& ta = source.times[4];
+    const auto& tb = source.times[8];
+    ASSERT_GE(ta.size(), 3u);
+    ASSERT_GE(tb.size(), 3u);
+    for (const auto& [rate_hz, times] : {std::pair{c.rate_a_hz, ta}, std::pair{c.rate_b_hz, tb}}) {
+      for (double t : times) {
+        // Exactly k / rate: the very double tick_time_s makes for that k.
+        const auto k = static_cast<std::uint64_t>(std::llround(t * rate_hz));
+        EXPECT_EQ(t, tick_time_s(k, rate_hz)) << t;
+      }
+    }
+    // Every instant of the slower grid that both streamed is an instant of the faster one.
+    const std::set<double> fast(ta.begin(), ta.end());
+    std::size_t shared = 0;
+    for (double t : tb) {
+      if (t < ta.front() || t > ta.back()) continue;
+      EXPECT_TRUE(fast.contains(t)) << t;
+      ++shared;
+    }
+    EXPECT_GE(shared, 2u);
+  }
+}
+
+TEST(TickGrid, FirstTickIsTheNextInstant) {
+  struct Case {
+    double now_s, rate_hz;
+    std::uint64_t k;
+  };
+  for (const Case& c : {Case{0, 60, 0}, Case{0.001, 60, 1}, Case{1.0, 60, 60}, Case{0.1, 30, 3},
+                        Case{100.01, 7.5, 751}, Case{-1, 10, 0}}) {
+    EXPECT_EQ(first_tick_index(c.now_s, c.rate_hz), c.k) << c.now_s << " s at " << c.rate_hz;
+    EXPECT_GE(tick_time_s(c.k, c.rate_hz), std::max(0.0, c.now_s) - 1e-9);
+  }
+  EXPECT_EQ(tick_time_s(3, 30), tick_time_s(6, 60));
 }
 
 TEST(StreamHub, ChangingSubscriptionMovesTheClient) {

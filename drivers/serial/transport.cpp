@@ -27,8 +27,8 @@ std::string_view status_name(StatusKind kind) {
       return "disconnected";
     case StatusKind::kSilent:
       return "silent";
-    case StatusKind::kRecovered:
-      return "recovered";
+    case StatusKind::kReconnecting:
+      return "reconnecting";
   }
   return "unknown";
 }
@@ -96,6 +96,7 @@ class SerialTransport::Impl : public std::enable_shared_from_this<Impl> {
     }
     connected_ = true;
     reported_down_ = false;
+    reported_reconnecting_ = false;
     silent_ = false;
     ++counters_.connects;
     status(StatusKind::kConnected, options_.path);
@@ -120,6 +121,13 @@ class SerialTransport::Impl : public std::enable_shared_from_this<Impl> {
 
   void schedule_reconnect() {
     if (stopped_) return;
+    if (!reported_reconnecting_) {
+      reported_reconnecting_ = true;
+      status(StatusKind::kReconnecting,
+             "next open of " + options_.path + " in " + std::to_string(backoff_.count()) +
+                 " ms (backoff up to " + std::to_string(options_.reconnect_max.count()) + " ms)");
+      if (stopped_) return;  // the sink may stop us
+    }
     reconnect_timer_.expires_after(backoff_);
     backoff_ = std::min(backoff_ * 2, options_.reconnect_max);
     reconnect_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& e) {
@@ -169,7 +177,7 @@ class SerialTransport::Impl : public std::enable_shared_from_this<Impl> {
     backoff_ = options_.reconnect_initial;
     if (silent_) {
       silent_ = false;
-      status(StatusKind::kRecovered, "");
+      status(StatusKind::kConnected, "frames resumed");
     }
     arm_silence();
     if (on_reading_) on_reading_(TimedReading{t_ms, r}, parser_.counters());
@@ -204,6 +212,7 @@ class SerialTransport::Impl : public std::enable_shared_from_this<Impl> {
   bool connected_ = false;
   bool silent_ = false;
   bool reported_down_ = false;
+  bool reported_reconnecting_ = false;
 };
 
 SerialTransport::SerialTransport(asio::io_context& io, TransportOptions options,

@@ -5,11 +5,15 @@
 //
 // Never fatal: an open failure, EOF or read error closes the port and retries the SAME path
 // with backoff (reconnect_initial, doubling to reconnect_max; reset once a valid frame arrives),
-// so a /dev/serial/by-id/... path survives unplugging. Status changes go to a status sink:
-//   kConnected     the port opened (detail: the path)
-//   kDisconnected  it closed (detail: the reason); also for the first failed open
+// so a /dev/serial/by-id/... path survives unplugging. The link is in one of four states, and
+// each change goes to the status sink (docs/meter.md, "Serial transport"):
+//   kConnected     the port opened (detail: the path), or the first valid frame after kSilent
+//                  arrived (detail: "frames resumed")
+//   kDisconnected  the port closed (detail: the reason), or the first open of an outage failed
+//                  (detail: the error); always followed at once by kReconnecting
+//   kReconnecting  closed, waiting out the backoff between open attempts (detail: the next
+//                  delay); reported once per outage, however many opens fail
 //   kSilent        open, but no valid frame for silence_timeout (reported once per silence)
-//   kRecovered     the first valid frame after kSilent
 // Threading: every callback runs on the io_context's thread(s) running io.run(); all calls must
 // come from that thread. After stop() (or destruction) no callback is made.
 
@@ -38,8 +42,9 @@ struct TransportOptions {
   std::size_t read_chunk_bytes = 256;
 };
 
-enum class StatusKind { kConnected, kDisconnected, kSilent, kRecovered };
-std::string_view status_name(StatusKind kind);  // "connected", "disconnected", ...
+enum class StatusKind { kConnected, kDisconnected, kSilent, kReconnecting };
+// "connected", "disconnected", "silent", "reconnecting": the daemon's names too.
+std::string_view status_name(StatusKind kind);
 
 struct StatusEvent {
   StatusKind kind = StatusKind::kConnected;

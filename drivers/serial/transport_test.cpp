@@ -113,6 +113,12 @@ TEST(SerialTransport, ReconnectsToTheSameLinkAfterHangup) {
   }
   EXPECT_EQ(h.values, (std::vector<double>{1.0, 2.0, 3.0}));
   EXPECT_EQ(h.count(StatusKind::kDisconnected), 3u);
+  EXPECT_EQ(h.count(StatusKind::kReconnecting), 3u);
+  // Each outage: disconnected (the reason), reconnecting (the backoff), connected.
+  using enum StatusKind;
+  EXPECT_EQ(h.statuses, (std::vector<StatusKind>{
+                            kConnected, kDisconnected, kReconnecting, kConnected, kDisconnected,
+                            kReconnecting, kConnected, kDisconnected, kReconnecting, kConnected}));
   EXPECT_EQ(h.transport->counters().connects, 4u);
   EXPECT_EQ(h.transport->counters().disconnects, 3u);
 }
@@ -122,10 +128,13 @@ TEST(SerialTransport, WaitsForAMissingPortThenConnects) {
   std::filesystem::remove(link);
   Harness h(fast_options(link));
   ASSERT_TRUE(h.run_until([&] { return h.transport->counters().open_failures >= 3; }));
-  EXPECT_EQ(h.count(StatusKind::kDisconnected), 1u) << "a failing open is reported once";
+  EXPECT_EQ(h.statuses,
+            (std::vector<StatusKind>{StatusKind::kDisconnected, StatusKind::kReconnecting}))
+      << "a run of failing opens is reported once";
   auto pty = sim::Pty::open(link);
   ASSERT_TRUE(pty);
   ASSERT_TRUE(h.run_until([&] { return h.transport->connected(); }));
+  EXPECT_EQ(h.statuses.back(), StatusKind::kConnected);
   ASSERT_TRUE(pty->write_all(frame_bytes(4.5), 1s));
   ASSERT_TRUE(h.run_until([&] { return h.values.size() == 1; }));
   EXPECT_EQ(h.values[0], 4.5);
@@ -143,9 +152,11 @@ TEST(SerialTransport, ReportsSilenceOnceThenRecovery) {
   h.io.restart();
   h.io.run_for(700ms);
   EXPECT_EQ(h.count(StatusKind::kSilent), 1u);
-  EXPECT_EQ(h.count(StatusKind::kRecovered), 0u);
+  EXPECT_EQ(h.statuses, (std::vector<StatusKind>{StatusKind::kConnected, StatusKind::kSilent}));
   ASSERT_TRUE(pty->write_all(frame_bytes(2.0), 1s));
-  ASSERT_TRUE(h.run_until([&] { return h.count(StatusKind::kRecovered) == 1; }));
+  // Back from silence is connected again: there is no separate "recovered" state.
+  ASSERT_TRUE(h.run_until([&] { return h.count(StatusKind::kConnected) == 2; }));
+  EXPECT_EQ(h.statuses.back(), StatusKind::kConnected);
   EXPECT_EQ(h.transport->frame_counters().garbage_bytes, 3u);
 }
 
