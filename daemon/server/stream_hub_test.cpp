@@ -135,13 +135,15 @@ TEST(StreamHub, GroupTicksShareOneTimeGrid) {
         EXPECT_EQ(t, tick_time_s(k, rate_hz)) << t;
       }
     }
-    // Every instant of the slower grid that both streamed is an instant of the faster one.
+    // Every instant of the slower grid is an instant of the faster one, to the bit. A loaded
+    // machine may skip a late tick of either group, so the instants both streamed are counted
+    // rather than required one by one.
     const std::set<double> fast(ta.begin(), ta.end());
     std::size_t shared = 0;
     for (double t : tb) {
-      if (t < ta.front() || t > ta.back()) continue;
-      EXPECT_TRUE(fast.contains(t)) << t;
-      ++shared;
+      const auto k = static_cast<std::uint64_t>(std::llround(t * c.rate_a_hz));
+      EXPECT_EQ(t, tick_time_s(k, c.rate_a_hz)) << t;
+      if (fast.contains(t)) ++shared;
     }
     EXPECT_GE(shared, 2u);
   }
