@@ -147,6 +147,12 @@ int run_subscribe(const SubscribeOptions& opt) {
     sub.components = protocol::ComponentSet{opt.components.find('u') != std::string::npos,
                                             opt.components.find('v') != std::string::npos};
   }
+  const auto encoding = protocol::parse_encoding(opt.encoding);
+  if (!encoding) {
+    std::cerr << "windlog subscribe: --encoding is f32 or f16, not " << opt.encoding << "\n";
+    return kExitUsage;
+  }
+  sub.encoding = *encoding;
   if (opt.events) sub.channels = protocol::ChannelSet{.samples = false, .fits = true};
   if (!opt.token.empty()) sub.token = opt.token;
 
@@ -217,6 +223,7 @@ int run_subscribe(const SubscribeOptions& opt) {
                           {"v_mean", v.mean},
                           {"v_max", v.max},
                           {"flags", h.flags},
+                          {"encoding", protocol::encoding_name(h.encoding)},
                           {"latency_ms", latency_ms}}
                          .dump()
                   << "\n";

@@ -211,6 +211,7 @@ struct SubscribeOptions {
   double rate_hz = 30;
   std::optional<double> height_m;  // default: the sensor height
   std::string components = "uv";   // any of u, v
+  std::string encoding = "f32";    // frame values: f32 or f16 (docs/protocol.md section 4)
   long count = 0;                  // frames, then exit; 0: until interrupted
   bool json = false;               // JSON lines (frames summarised, server messages verbatim)
   bool events = false;             // also subscribe to the fits channel

@@ -291,6 +291,9 @@ int main(int argc, char** argv) {
   subscribe_cmd->add_option("--height", subscribe.height_m, "target height in m (default: sensor)");
   subscribe_cmd->add_option("--components", subscribe.components, "u, v or uv")
       ->capture_default_str();
+  subscribe_cmd->add_option("--encoding", subscribe.encoding, "frame values: f32 or f16")
+      ->check(CLI::IsMember({"f32", "f16"}))
+      ->capture_default_str();
   subscribe_cmd->add_option("--count", subscribe.count, "exit after N frames (0: never)");
   subscribe_cmd->add_flag("--json", subscribe.json, "JSON lines instead of text");
   subscribe_cmd->add_flag("--events", subscribe.events, "also receive fit events");

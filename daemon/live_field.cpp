@@ -220,6 +220,7 @@ server::SharedFrame LiveField::render(const server::GroupKey& key, std::uint64_t
   h.mean_speed_ms = static_cast<float>(mean_ms);
   h.direction_deg = static_cast<float>(opt_.direction_deg);
   h.rate_hz = static_cast<float>(key.rate_hz);
+  h.encoding = key.encoding;
   return std::make_shared<const std::vector<std::byte>>(
       protocol::encode_field_frame(h, grid_u_, grid_v_));
 }

@@ -145,5 +145,48 @@ TEST(LiveField, ASpacingOrGridTooCoarseForTheCoherenceIsLogged) {
   EXPECT_NE(f.u[1], f.u[0]);
 }
 
+// Two fields of the same seed, one streamed as f32 and one as f16, over several frames: the f16
+// values are the f32 values rounded to the nearest binary16 (relative error at most 2^-11, the
+// half of binary16's 10-bit mantissa ulp). A truncating conversion, or f16 frames taken as f32,
+// would fail it.
+TEST(LiveField, F16FramesAreTheF32FramesRoundedToHalf) {
+  auto f32_field = make_field();
+  auto f16_field = make_field();
+  server::GroupKey k32 = key(8, 4, 0.5, 0.5);
+  server::GroupKey k16 = k32;
+  k16.encoding = protocol::FrameEncoding::kF16;
+  double worst_rel = 0;
+  int above_half_ulp_of_truncation = 0;
+  std::size_t normal_values = 0;
+  for (std::uint64_t seq = 0; seq < 20; ++seq) {
+    const double t = 100 * kDt + static_cast<double>(seq) * kDt;
+    const auto full_bytes = f32_field->render(k32, seq, t);
+    const auto half_bytes = f16_field->render(k16, seq, t);
+    ASSERT_EQ(half_bytes->size(), 64 + (full_bytes->size() - 64) / 2);
+    const auto full = decode(full_bytes);
+    const auto half = decode(half_bytes);
+    ASSERT_EQ(half.header.encoding, protocol::FrameEncoding::kF16);
+    ASSERT_EQ(full.header.encoding, protocol::FrameEncoding::kF32);
+    EXPECT_EQ(half.header.mean_speed_ms, full.header.mean_speed_ms);
+    for (const auto& [a, b] : {std::pair{&full.u, &half.u}, std::pair{&full.v, &half.v}}) {
+      ASSERT_EQ(a->size(), b->size());
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const double x = (*a)[i];
+        if (std::fabs(x) < 0x1p-14) continue;  // subnormal halves: absolute error 2^-25
+        ++normal_values;
+        const double rel = std::fabs((*b)[i] - x) / std::fabs(x);
+        worst_rel = std::max(worst_rel, rel);
+        // Truncation's error exceeds half an ulp for about half the values.
+        const double ulp = std::ldexp(1.0, std::ilogb(x) - 10);
+        if (std::fabs((*b)[i] - x) > 0.5 * ulp) ++above_half_ulp_of_truncation;
+      }
+    }
+  }
+  ASSERT_GT(normal_values, 1000u);
+  EXPECT_LE(worst_rel, 0x1p-11);
+  EXPECT_GT(worst_rel, 0x1p-14) << "f16 values look exact: were they rounded at all?";
+  EXPECT_EQ(above_half_ulp_of_truncation, 0);
+}
+
 }  // namespace
 }  // namespace windlog::daemon

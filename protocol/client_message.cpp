@@ -127,6 +127,11 @@ Expected<ClientMessage, ProtocolError> parse_subscribe(const json& msg, const Li
     sub.samples = (*set)[0];
     sub.fits = (*set)[1];
   }
+  if (const auto it = msg.find("encoding"); it != msg.end()) {
+    const auto e = it->is_string() ? parse_encoding(it->get<std::string>()) : std::nullopt;
+    if (!e) return unexpected(bad_field("encoding", R"(encoding must be "f32" or "f16")"));
+    sub.encoding = *e;
+  }
   if (const auto it = msg.find("token"); it != msg.end()) {
     if (!it->is_string()) return unexpected(bad_field("token", "token must be a string"));
     sub.token = it->get<std::string>();
@@ -195,6 +200,7 @@ SubscribeRequest subscribe_request(const Subscription& sub) {
   r.height_m = sub.height_m;
   r.components = ComponentSet{sub.u, sub.v};
   r.channels = ChannelSet{sub.samples, sub.fits};
+  r.encoding = sub.encoding;
   r.token = sub.token;
   return r;
 }
@@ -217,6 +223,7 @@ std::string subscribe_json(const SubscribeRequest& request) {
     if (c->fits) names.push_back("fits");
     msg["channels"] = std::move(names);
   }
+  if (request.encoding) msg["encoding"] = encoding_name(*request.encoding);
   if (request.token) msg["token"] = *request.token;
   return msg.dump(-1, ' ', false, json::error_handler_t::replace);
 }

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "common/expected.hpp"
+#include "protocol/frame_encoding.hpp"
 
 namespace windlog::protocol {
 
@@ -45,6 +46,7 @@ struct Subscription {
   double height_m = 0;
   bool u = true, v = true;             // components
   bool samples = false, fits = false;  // channels
+  FrameEncoding encoding = FrameEncoding::kF32;
   std::optional<std::string> token;
 };
 
@@ -88,13 +90,14 @@ struct ChannelSet {
 };
 
 // A subscribe as a client asks for it. An unset optional is left out of the message, so the
-// server applies its default: the sensor height, both components, no channels, no token.
+// server applies its default: the sensor height, both components, no channels, f32, no token.
 struct SubscribeRequest {
   Grid grid;
   double rate_hz = 0;
   std::optional<double> height_m;
   std::optional<ComponentSet> components;  // sent as the names of the set members, u before v
   std::optional<ChannelSet> channels;      // likewise, samples before fits
+  std::optional<FrameEncoding> encoding;   // "f32" or "f16"
   std::optional<std::string> token;
 };
 

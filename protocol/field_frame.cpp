@@ -3,6 +3,8 @@
 #include <bit>
 #include <cstring>
 
+#include "protocol/binary16.hpp"
+
 namespace windlog::protocol {
 namespace {
 
@@ -27,8 +29,13 @@ int component_count(std::uint8_t components) {
   return ((components & kComponentU) ? 1 : 0) + ((components & kComponentV) ? 1 : 0);
 }
 
-std::size_t field_frame_bytes(std::uint16_t nx, std::uint16_t ny, std::uint8_t components) {
-  return kFieldFrameHeaderBytes + sizeof(float) * std::size_t{nx} * ny *
+std::size_t value_bytes(FrameEncoding encoding) {
+  return encoding == FrameEncoding::kF16 ? sizeof(std::uint16_t) : sizeof(float);
+}
+
+std::size_t field_frame_bytes(std::uint16_t nx, std::uint16_t ny, std::uint8_t components,
+                              FrameEncoding encoding) {
+  return kFieldFrameHeaderBytes + value_bytes(encoding) * std::size_t{nx} * ny *
                                       static_cast<std::size_t>(component_count(components));
 }
 
@@ -39,7 +46,7 @@ std::vector<std::byte> encode_field_frame(const FieldFrameHeader& h, std::span<c
   const bool has_v = (h.components & kComponentV) != 0;
   if ((has_u && u.size() < cells) || (has_v && v.size() < cells)) return {};
 
-  std::vector<std::byte> out(field_frame_bytes(h.nx, h.ny, h.components));
+  std::vector<std::byte> out(field_frame_bytes(h.nx, h.ny, h.components, h.encoding));
   std::memcpy(out.data(), kFieldFrameMagic, 4);
   put<std::uint16_t>(out, 4, kFieldFrameVersion);
   put<std::uint16_t>(out, 6, static_cast<std::uint16_t>(kFieldFrameHeaderBytes));
@@ -50,7 +57,8 @@ std::vector<std::byte> encode_field_frame(const FieldFrameHeader& h, std::span<c
   put<std::uint16_t>(out, 34, h.ny);
   put<std::uint8_t>(out, 36, h.components & (kComponentU | kComponentV));
   put<std::uint8_t>(out, 37, h.flags);
-  put<std::uint16_t>(out, 38, 0);
+  put<std::uint8_t>(out, kEncodingOffset, static_cast<std::uint8_t>(h.encoding));
+  put<std::uint8_t>(out, 39, 0);
   put<float>(out, 40, h.dx_m);
   put<float>(out, 44, h.dy_m);
   put<float>(out, 48, h.height_m);
@@ -58,11 +66,18 @@ std::vector<std::byte> encode_field_frame(const FieldFrameHeader& h, std::span<c
   put<float>(out, 56, h.direction_deg);
   put<float>(out, 60, h.rate_hz);
   std::size_t offset = kFieldFrameHeaderBytes;
-  if (has_u) {
-    std::memcpy(out.data() + offset, u.data(), cells * sizeof(float));
-    offset += cells * sizeof(float);
-  }
-  if (has_v) std::memcpy(out.data() + offset, v.data(), cells * sizeof(float));
+  auto write_array = [&](std::span<const float> values) {
+    if (h.encoding == FrameEncoding::kF16) {
+      for (std::size_t i = 0; i < cells; ++i) {
+        put<std::uint16_t>(out, offset + 2 * i, float_to_half(values[i]));
+      }
+    } else {
+      std::memcpy(out.data() + offset, values.data(), cells * sizeof(float));
+    }
+    offset += cells * value_bytes(h.encoding);
+  };
+  if (has_u) write_array(u);
+  if (has_v) write_array(v);
   return out;
 }
 
@@ -91,6 +106,13 @@ Expected<FieldFrame, FieldFrameDecodeError> decode_field_frame(std::span<const s
   h.ny = get<std::uint16_t>(bytes, 34);
   h.components = get<std::uint8_t>(bytes, 36);
   h.flags = get<std::uint8_t>(bytes, 37);
+  const auto encoding = get<std::uint8_t>(bytes, kEncodingOffset);
+  if (encoding > static_cast<std::uint8_t>(FrameEncoding::kF16)) {
+    return unexpected(FieldFrameDecodeError{
+        FieldFrameError::kBadEncoding,
+        "unknown encoding " + std::to_string(encoding) + " (0 = f32, 1 = f16)"});
+  }
+  h.encoding = static_cast<FrameEncoding>(encoding);
   h.dx_m = get<float>(bytes, 40);
   h.dy_m = get<float>(bytes, 44);
   h.height_m = get<float>(bytes, 48);
@@ -101,7 +123,7 @@ Expected<FieldFrame, FieldFrameDecodeError> decode_field_frame(std::span<const s
   const std::size_t cells = std::size_t{h.nx} * h.ny;
   const std::size_t expected_size =
       header_bytes +
-      sizeof(float) * cells * static_cast<std::size_t>(component_count(h.components));
+      value_bytes(h.encoding) * cells * static_cast<std::size_t>(component_count(h.components));
   if (bytes.size() != expected_size) {
     return unexpected(FieldFrameDecodeError{
         FieldFrameError::kBadSize, "length " + std::to_string(bytes.size()) +
@@ -110,8 +132,14 @@ Expected<FieldFrame, FieldFrameDecodeError> decode_field_frame(std::span<const s
   std::size_t offset = header_bytes;
   auto read_array = [&](std::vector<float>& dst) {
     dst.resize(cells);
-    std::memcpy(dst.data(), bytes.data() + offset, cells * sizeof(float));
-    offset += cells * sizeof(float);
+    if (h.encoding == FrameEncoding::kF16) {
+      for (std::size_t i = 0; i < cells; ++i) {
+        dst[i] = half_to_float(get<std::uint16_t>(bytes, offset + 2 * i));
+      }
+    } else {
+      std::memcpy(dst.data(), bytes.data() + offset, cells * sizeof(float));
+    }
+    offset += cells * value_bytes(h.encoding);
   };
   if (h.components & kComponentU) read_array(f.u);
   if (h.components & kComponentV) read_array(f.v);

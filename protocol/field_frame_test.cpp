@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <numeric>
+
+#include "protocol/binary16.hpp"
 
 namespace windlog::protocol {
 namespace {
@@ -103,6 +106,58 @@ TEST(FieldFrame, DecodeRejectsDamagedFrames) {
   auto bad_version = bytes;
   bad_version[4] = std::byte{2};
   EXPECT_EQ(decode_field_frame(bad_version).error().code, FieldFrameError::kBadVersion);
+}
+
+TEST(FieldFrame, F32FramesKeepByte38Zero) {
+  // Clients written before encodings read byte 38 as reserved: an f32 frame must not change.
+  const auto bytes =
+      encode_field_frame(sample_header(), std::vector<float>(6, 1.0f), std::vector<float>(6, 2.0f));
+  ASSERT_EQ(bytes.size(), 64u + 2 * 6 * 4);
+  EXPECT_EQ(std::to_integer<int>(bytes[38]), 0);
+  EXPECT_EQ(std::to_integer<int>(bytes[39]), 0);
+}
+
+TEST(FieldFrame, F16LayoutIsHalvesAfterTheHeader) {
+  FieldFrameHeader h = sample_header();
+  h.encoding = FrameEncoding::kF16;
+  const std::vector<float> u{1.0f, 0.1f, -2.5f, 12.34f, 1e6f, 0.0f};
+  const std::vector<float> v{-0.1f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
+  const auto bytes = encode_field_frame(h, u, v);
+  ASSERT_EQ(bytes.size(), 64u + 2 * 6 * 2);
+  ASSERT_EQ(bytes.size(), field_frame_bytes(3, 2, kComponentU | kComponentV, FrameEncoding::kF16));
+  EXPECT_EQ(std::to_integer<int>(bytes[38]), 1);
+  EXPECT_EQ(std::to_integer<int>(bytes[39]), 0);
+  // u[1] = 0.1 is 0x2e66 (rounded up from 0x2e66.66...), little-endian, at 64 + 2.
+  EXPECT_EQ(std::to_integer<int>(bytes[66]), 0x66);
+  EXPECT_EQ(std::to_integer<int>(bytes[67]), 0x2e);
+  for (std::size_t i = 0; i < 6; ++i) {
+    std::uint16_t hu = 0, hv = 0;
+    std::memcpy(&hu, bytes.data() + 64 + 2 * i, 2);
+    std::memcpy(&hv, bytes.data() + 64 + 12 + 2 * i, 2);
+    EXPECT_EQ(hu, float_to_half(u[i])) << i;
+    EXPECT_EQ(hv, float_to_half(v[i])) << i;
+  }
+  auto f = decode_field_frame(bytes);
+  ASSERT_TRUE(f) << f.error().message;
+  EXPECT_EQ(f->header.encoding, FrameEncoding::kF16);
+  EXPECT_EQ(f->header.seq, h.seq);
+  EXPECT_EQ(f->u[0], 1.0f);
+  EXPECT_EQ(f->u[1], half_to_float(0x2e66));
+  EXPECT_EQ(f->u[4], std::numeric_limits<float>::infinity());  // above 65504: documented
+  EXPECT_EQ(f->v[1], 3.0f);
+}
+
+TEST(FieldFrame, DecodeRejectsAnUnknownEncodingAndAMismatchedSize) {
+  FieldFrameHeader h = sample_header();
+  h.encoding = FrameEncoding::kF16;
+  auto bytes = encode_field_frame(h, std::vector<float>(6, 1.0f), std::vector<float>(6, 2.0f));
+  auto unknown = bytes;
+  unknown[38] = std::byte{2};
+  EXPECT_EQ(decode_field_frame(unknown).error().code, FieldFrameError::kBadEncoding);
+  // An f16 payload labelled f32 is half the size the grid needs.
+  auto mislabelled = bytes;
+  mislabelled[38] = std::byte{0};
+  EXPECT_EQ(decode_field_frame(mislabelled).error().code, FieldFrameError::kBadSize);
 }
 
 }  // namespace

@@ -126,7 +126,8 @@ std::string subscribed_json(const Subscription& s, std::size_t frame_bytes) {
              {"rate_hz", s.rate_hz},
              {"height_m", s.height_m},
              {"components", components},
-             {"channels", channels}}},
+             {"channels", channels},
+             {"encoding", encoding_name(s.encoding)}}},
            {"frame_bytes", frame_bytes}};
   return msg.dump();
 }

@@ -31,8 +31,11 @@ std::optional<FrameInfo> parse_frame(std::span<const std::byte> bytes) {
   f.nx = load<std::uint16_t>(bytes, 32);
   f.ny = load<std::uint16_t>(bytes, 34);
   f.components = load<std::uint8_t>(bytes, 36);
+  f.encoding = load<std::uint8_t>(bytes, 38);
+  if (f.encoding > 1) return std::nullopt;
   const std::size_t count = ((f.components & 1u) ? 1u : 0u) + ((f.components & 2u) ? 1u : 0u);
-  const std::size_t expected = header_bytes + std::size_t{4} * f.nx * f.ny * count;
+  const std::size_t value_bytes = f.encoding == 1 ? 2 : 4;
+  const std::size_t expected = header_bytes + value_bytes * f.nx * f.ny * count;
   if (bytes.size() != expected) return std::nullopt;
   return f;
 }

@@ -122,7 +122,7 @@ Measured measure(const Args& args, int clients, bool slow) {
 }
 
 int parse_args(int argc, char** argv, Args& a) {
-  std::string counts = "1,50,200", address = "127.0.0.1";
+  std::string counts = "1,50,200", address = "127.0.0.1", encoding = "f32";
   int port = 8765, pid = 0;
   po::options_description desc("windlog-loadgen options");
   desc.add_options()("help,h", "this text")("address", po::value(&address)->default_value(address),
@@ -135,6 +135,7 @@ int parse_args(int argc, char** argv, Args& a) {
       "nx", po::value(&a.phase.subscription.nx)->default_value(64), "grid columns")(
       "ny", po::value(&a.phase.subscription.ny)->default_value(64), "grid rows")(
       "rate", po::value(&a.phase.subscription.rate_hz)->default_value(60.0), "frames per second")(
+      "encoding", po::value(&encoding)->default_value(encoding), "frame values: f32 or f16")(
       "slow-test", po::value(&a.slow_test_clients)->default_value(0),
       "K for the slow-reader test (0: skip)")(
       "slow-stop-after", po::value(&a.slow.stop_after_s)->default_value(3.0),
@@ -155,6 +156,11 @@ int parse_args(int argc, char** argv, Args& a) {
     std::cout << desc << '\n';
     return 0;
   }
+  if (encoding != "f32" && encoding != "f16") {
+    std::fprintf(stderr, "windlog-loadgen: --encoding is f32 or f16, not %s\n", encoding.c_str());
+    return 2;
+  }
+  a.phase.subscription.f16 = encoding == "f16";
   // The slow reader must resume inside the phase, so its own losses are seen.
   const double latest_resume_s = a.phase.warmup_s + a.phase.measure_s - 1.0;
   if (a.slow.stop_after_s + a.slow.stop_for_s > latest_resume_s)
@@ -183,6 +189,7 @@ int main(int argc, char** argv) {
   nlohmann::json out{{"tool", "windlog-loadgen"},
                      {"grid", {args.phase.subscription.nx, args.phase.subscription.ny}},
                      {"rate_hz", args.phase.subscription.rate_hz},
+                     {"encoding", args.phase.subscription.f16 ? "f16" : "f32"},
                      {"warmup_s", args.phase.warmup_s},
                      {"measure_s", args.phase.measure_s}};
   if (args.daemon_pid) {

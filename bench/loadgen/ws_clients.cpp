@@ -35,11 +35,12 @@ std::string subscribe_message(const Subscription& s) {
   r.grid = {s.nx, s.ny, s.dx_m, s.dy_m};
   r.rate_hz = s.rate_hz;
   r.components = protocol::ComponentSet{s.u, s.v};
+  if (s.f16) r.encoding = protocol::FrameEncoding::kF16;
   return protocol::subscribe_json(r);
 }
 
 std::size_t expected_frame_bytes(const Subscription& s) {
-  return 64 + std::size_t{4} * static_cast<std::size_t>(s.nx * s.ny) *
+  return 64 + std::size_t{s.f16 ? 2u : 4u} * static_cast<std::size_t>(s.nx * s.ny) *
                   ((s.u ? 1u : 0u) + (s.v ? 1u : 0u));
 }
 

@@ -26,6 +26,7 @@ struct Subscription {
   double dx_m = 0.25, dy_m = 0.25;
   double rate_hz = 60;
   bool u = true, v = true;
+  bool f16 = false;  // "encoding": "f16" instead of the default f32
 };
 
 // Client 0 of a phase stops reading at stop_after_s (from the phase start) for stop_for_s, with a

@@ -18,6 +18,7 @@ GroupKey group_key(const protocol::Subscription& sub) {
   k.height_m = sub.height_m;
   k.components = static_cast<std::uint8_t>((sub.u ? protocol::kComponentU : 0) |
                                            (sub.v ? protocol::kComponentV : 0));
+  k.encoding = sub.encoding;
   return k;
 }
 

@@ -34,6 +34,7 @@ struct GroupKey {
   double rate_hz = 0;
   double height_m = 0;
   std::uint8_t components = 0;  // protocol::kComponentU | kComponentV
+  protocol::FrameEncoding encoding = protocol::FrameEncoding::kF32;
   // clang-tidy 14 takes the literal 0 that a defaulted <=> compares against for a null pointer.
   auto operator<=>(const GroupKey&) const = default;  // NOLINT(modernize-use-nullptr)
 };

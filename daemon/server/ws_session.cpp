@@ -142,9 +142,9 @@ void WsSession::handle_text(std::string_view text) {
     ctx_.hub.subscribe(shared_from_this(), sub->sub);
     registered_ = true;
     const auto key = group_key(sub->sub);
-    const std::size_t bytes =
-        protocol::field_frame_bytes(static_cast<std::uint16_t>(key.grid.nx),
-                                    static_cast<std::uint16_t>(key.grid.ny), key.components);
+    const std::size_t bytes = protocol::field_frame_bytes(static_cast<std::uint16_t>(key.grid.nx),
+                                                          static_cast<std::uint16_t>(key.grid.ny),
+                                                          key.components, key.encoding);
     size_send_buffer(bytes);
     send_json(protocol::subscribed_json(sub->sub, bytes));
   } else if (std::holds_alternative<protocol::UnsubscribeMsg>(*msg)) {

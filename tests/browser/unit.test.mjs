@@ -5,7 +5,7 @@
 
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { decodeFrame } from '../../web/js/frame.js';
+import { decodeFrame, halfToFloat } from '../../web/js/frame.js';
 import { StreamClient, streamUrlFromLocation } from '../../web/js/stream.js';
 import { LiveState, GUST_WINDOW_MS } from '../../web/js/live_state.js';
 import { sampleStats } from '../../web/js/stats.js';
@@ -74,6 +74,43 @@ test('decodeFrame handles a u-only frame and rejects malformed ones', () => {
   new DataView(badVersion).setUint16(4, 2, true);
   assert.equal(decodeFrame(badVersion).ok, false);
   assert.equal(decodeFrame(encodeFrame().slice(0, 64 + 4 * 11)).ok, false); // one float short
+});
+
+// An f16 frame laid out from docs/protocol.md: byte 38 = 1, then nx*ny binary16 values per plane.
+function encodeHalfFrame(nx, ny, halves) {
+  const f32 = encodeFrame({ nx, ny });
+  const buf = new ArrayBuffer(64 + 2 * halves.length);
+  new Uint8Array(buf).set(new Uint8Array(f32, 0, 64));
+  const dv = new DataView(buf);
+  dv.setUint8(38, 1);
+  halves.forEach((h, k) => dv.setUint16(64 + 2 * k, h, true));
+  return buf;
+}
+
+test('decodeFrame gives f16 frames as a Uint16Array of the halves; f32 frames say f32', () => {
+  const halves = [0x3c00, 0x2e66, 0xc000, 0x7bff, 0x0001, 0x8000, 0x4a2c, 0x3555, 0x7c00, 0x3800,
+    0x0400, 0x03ff];
+  const r = decodeFrame(encodeHalfFrame(3, 2, halves));
+  assert.equal(r.ok, true, r.error);
+  assert.equal(r.frame.encoding, 'f16');
+  assert.ok(r.frame.data instanceof Uint16Array);
+  assert.deepEqual([...r.frame.data], halves);
+  assert.equal(decodeFrame(encodeFrame()).frame.encoding, 'f32');
+  // Sized by the encoding: f16 bytes labelled f32 (or an unknown encoding) are refused.
+  const mislabelled = encodeHalfFrame(3, 2, halves);
+  new DataView(mislabelled).setUint8(38, 0);
+  assert.equal(decodeFrame(mislabelled).ok, false);
+  const unknown = encodeHalfFrame(3, 2, halves);
+  new DataView(unknown).setUint8(38, 2);
+  assert.equal(decodeFrame(unknown).ok, false);
+});
+
+test('halfToFloat widens binary16 exactly', () => {
+  for (const [h, want] of [[0x3c00, 1], [0xc000, -2], [0x7bff, 65504], [0x0001, 2 ** -24],
+    [0x03ff, 1023 * 2 ** -24], [0x0400, 2 ** -14], [0x3555, 0.333251953125], [0x7c00, Infinity],
+    [0xfc00, -Infinity]]) assert.equal(halfToFloat(h), want, `0x${h.toString(16)}`);
+  assert.ok(Number.isNaN(halfToFloat(0x7e00)));
+  assert.ok(Object.is(halfToFloat(0x8000), -0));
 });
 
 function clientWithSubscription(sub) {

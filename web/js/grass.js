@@ -110,16 +110,22 @@ export class GrassRenderer {
     this.bladeCount = Math.round(clamped / BLADES_PER_TUFT) * BLADES_PER_TUFT;
   }
 
-  // The grid the subscription asked for; textures are reallocated only when its size changes.
-  setGrid(nx, ny, dxM, dyM) {
+  // The grid the subscription asked for; textures are reallocated only when its size or the
+  // frames' encoding changes. f16 frames go to RG16F textures as HALF_FLOAT, their bits as
+  // received (half the bytes of RG32F to upload); f32 frames to RG32F.
+  setGrid(nx, ny, dxM, dyM, encoding = 'f32') {
     const gl = this.gl;
-    const same = this.grid && this.grid.nx === nx && this.grid.ny === ny;
-    this.grid = { nx, ny, dxM, dyM };
+    const same = this.grid && this.grid.nx === nx && this.grid.ny === ny &&
+      this.grid.encoding === encoding;
+    this.grid = { nx, ny, dxM, dyM, encoding };
     if (same) return;
-    this.staging = new Float32Array(nx * ny * 2);
+    const half = encoding === 'f16';
+    this.staging = half ? new Uint16Array(nx * ny * 2) : new Float32Array(nx * ny * 2);
+    this.texFormat = half ? [gl.RG16F, gl.HALF_FLOAT] : [gl.RG32F, gl.FLOAT];
     for (const tex of this.textures) {
       gl.bindTexture(gl.TEXTURE_2D, tex);
-      gl.texImage2D(gl.TEXTURE_2D, 0, gl.RG32F, nx, ny, 0, gl.RG, gl.FLOAT, this.staging);
+      gl.texImage2D(gl.TEXTURE_2D, 0, this.texFormat[0], nx, ny, 0, gl.RG, this.texFormat[1],
+        this.staging);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
@@ -131,8 +137,10 @@ export class GrassRenderer {
   // Uploads a decoded frame (frame.js) into the older texture, which becomes the latest.
   pushFrame(frame, nowMs) {
     const { nx, ny } = frame;
-    if (!this.grid || this.grid.nx !== nx || this.grid.ny !== ny || this.grid.dxM !== frame.dxM) {
-      this.setGrid(nx, ny, frame.dxM, frame.dyM);
+    const encoding = frame.encoding ?? 'f32';
+    if (!this.grid || this.grid.nx !== nx || this.grid.ny !== ny || this.grid.dxM !== frame.dxM ||
+      this.grid.encoding !== encoding) {
+      this.setGrid(nx, ny, frame.dxM, frame.dyM, encoding);
     }
     const cells = nx * ny;
     const st = this.staging;
@@ -146,11 +154,12 @@ export class GrassRenderer {
     const gl = this.gl;
     const next = 1 - this.cur;
     gl.bindTexture(gl.TEXTURE_2D, this.textures[next]);
-    gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, nx, ny, gl.RG, gl.FLOAT, st);
+    const type = this.texFormat[1];
+    gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, nx, ny, gl.RG, type, st);
     if (!this.hasWind) {
       // First frame: both textures hold it, so there is nothing to interpolate from yet.
       gl.bindTexture(gl.TEXTURE_2D, this.textures[this.cur]);
-      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, nx, ny, gl.RG, gl.FLOAT, st);
+      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, nx, ny, gl.RG, type, st);
       this.hasWind = true;
     }
     this.cur = next;

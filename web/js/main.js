@@ -76,6 +76,8 @@ function subscription() {
     height_m: grassHeightM,
     components: ['u', 'v'],
     channels: ['samples'],
+    // Half-size frames: binary16 is the RG16F texture's own format (docs/renderer.md).
+    encoding: 'f16',
   };
 }
 

@@ -1,6 +1,6 @@
 // GLSL ES 3.00 sources for the grass field (paper Section 4, on the GPU).
 //
-// Wind: each frame is an RG32F texture of nx x ny texels (R = u along the downwind grid x axis,
+// Wind: each frame is an RG16F texture (RG32F for f32 frames) of nx x ny texels (R = u along the downwind grid x axis,
 // G = v crosswind). The vertex shader bilinearly interpolates it by hand with texelFetch (float
 // textures need OES_texture_float_linear for hardware filtering; texelFetch works everywhere and
 // clamps exactly at the grid edge), at the blade's base, in both the previous and the latest
