@@ -266,10 +266,12 @@ def store(run_dir, table, res):
     res["store"] = out
 
 
-def stream(run_dir, table, res, name="loadgen.json", section="stream", footprint=True):
-    """One load-generator run. The second, `stream-rt`, repeats it with the daemon's event-loop
-    thread and the load generator at SCHED_FIFO 20 (scripts/bench), which keeps the other
-    sessions' compile jobs on this shared machine off the two processes being measured."""
+def stream(run_dir, table, res, name="loadgen.json", section="stream", footprint=True,
+           target_k=200, cpu_cores=0.5):
+    """One load-generator run: `stream` with f32 frames, `stream-f16` with f16 frames (target:
+    K = 500 under one core), and `stream-rt`, f32 again with the daemon's event-loop thread and
+    the load generator at SCHED_FIFO 20 (scripts/bench), which keeps the other sessions' compile
+    jobs on this shared machine off the two processes being measured."""
     lg = load(run_dir, name)
     if not lg:
         table.add(section, "load test", "not run")
@@ -285,21 +287,21 @@ def stream(run_dir, table, res, name="loadgen.json", section="stream", footprint
                   f"{p['fps_total']:.0f}", "", "60 fps")
         table.add(section, f"K={k}: latency p50 / p99",
                   f"{p['latency_p50_ms']:.2f} / {p['latency_p99_ms']:.2f} ms", "",
-                  "p99 < 5 ms" if k == 200 else "", status(held) if k == 200 else "")
+                  "p99 < 5 ms" if k == target_k else "", status(held) if k == target_k else "")
         table.add(section, f"K={k}: dropped (seq gaps / reported)",
                   f"{p['seq_gap_frames']} / {p['dropped_reported']}")
         if cpu is not None:
-            ok = cpu < 0.5 if k == 200 else None
+            ok = cpu < cpu_cores if k == target_k else None
             table.add(section, f"K={k}: daemon CPU, RSS",
                       f"{cpu:.3f} cores, {p['daemon_rss_mib']:.1f} MiB",
                       f"waited {p.get('daemon_runqueue_wait_cores', float('nan')):.3f} cores "
                       f"for a CPU; loadgen {p['loadgen_cpu_cores']:.3f} cores",
-                      "< 0.5 core" if k == 200 else "", status(ok))
+                      f"< {cpu_cores:g} core" if k == target_k else "", status(ok))
     held = [p["clients"] for p in lg.get("phases", [])
             if p["fps_client_min"] >= 59.0 and p["latency_p99_ms"] < 5.0 and
-            p.get("daemon_cpu_cores", 0) < 0.5]
-    table.add(section, "largest K holding 60 fps, p99 < 5 ms, < 0.5 core",
-              str(max(held)) if held else "none", "", "200", status(200 in held))
+            p.get("daemon_cpu_cores", 0) < cpu_cores]
+    table.add(section, f"largest K holding 60 fps, p99 < 5 ms, < {cpu_cores:g} core",
+              str(max(held)) if held else "none", "", str(target_k), status(target_k in held))
     st = lg.get("slow_test")
     if st:
         change = st["others_p99_change_pct"]
@@ -332,6 +334,8 @@ def main():
     report_box.box(run_dir, table, res, load, gb_median, status)
     store(run_dir, table, res)
     stream(run_dir, table, res)
+    stream(run_dir, table, res, "loadgen_f16.json", "stream-f16", footprint=False, target_k=500,
+           cpu_cores=1.0)
     stream(run_dir, table, res, "loadgen_rt.json", "stream-rt", footprint=False)
     text = table.text()
     res["table"] = text.splitlines()
