@@ -198,6 +198,8 @@ async function run() {
     check('renderer connects and receives frames', live,
       `frames ${s0.framesReceived}, glRenderer ${s0.glRenderer}, error ${s0.lastError ?? s0.glError}`);
     check('WebGL2 renderer initialised', s0.glError === null, s0.glError ?? '');
+    const encoding = await page.evaluate(() => window.windlog.subscribed?.subscription?.encoding);
+    check('renderer subscribes to f16 frames (RG16F upload)', encoding === 'f16', `encoding ${encoding}`);
 
     const hudA = await page.evaluate(() => ({ frames: document.getElementById('hud-frames').textContent,
       fps: document.getElementById('hud-fps').textContent }));
