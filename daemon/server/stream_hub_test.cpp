@@ -67,6 +67,25 @@ TEST(StreamHub, SameSubscriptionSharesOneEncodedFrame) {
   EXPECT_LE(static_cast<std::size_t>(source.renders), common + 1);
 }
 
+TEST(StreamHub, EachEncodingIsItsOwnGroup) {
+  boost::asio::io_context io;
+  FakeSource source;
+  StreamHub hub(io, source);
+  auto f32 = std::make_shared<FakeSubscriber>();
+  auto f16 = std::make_shared<FakeSubscriber>();
+  protocol::Subscription half = sub(8, 50);
+  half.encoding = protocol::FrameEncoding::kF16;
+  hub.subscribe(f32, sub(8, 50));
+  hub.subscribe(f16, half);
+  EXPECT_EQ(hub.group_count(), 2u);
+  EXPECT_NE(group_key(half), group_key(sub(8, 50)));
+  EXPECT_EQ(group_key(half).encoding, protocol::FrameEncoding::kF16);
+  // Switching the f16 subscriber back to f32 joins the f32 group.
+  hub.subscribe(f16, sub(8, 50));
+  EXPECT_EQ(hub.group_count(), 1u);
+  EXPECT_EQ(hub.subscriber_count(), 2u);
+}
+
 TEST(StreamHub, RateIsKeptAndFieldTimeIsNominal) {
   boost::asio::io_context io;
   FakeSource source;
