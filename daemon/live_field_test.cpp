@@ -174,11 +174,12 @@ TEST(LiveField, F16FramesAreTheF32FramesRoundedToHalf) {
         const double x = (*a)[i];
         if (std::fabs(x) < 0x1p-14) continue;  // subnormal halves: absolute error 2^-25
         ++normal_values;
-        const double rel = std::fabs((*b)[i] - x) / std::fabs(x);
+        const double y = (*b)[i];
+        const double rel = std::fabs(y - x) / std::fabs(x);
         worst_rel = std::max(worst_rel, rel);
         // Truncation's error exceeds half an ulp for about half the values.
         const double ulp = std::ldexp(1.0, std::ilogb(x) - 10);
-        if (std::fabs((*b)[i] - x) > 0.5 * ulp) ++above_half_ulp_of_truncation;
+        if (std::fabs(y - x) > 0.5 * ulp) ++above_half_ulp_of_truncation;
       }
     }
   }

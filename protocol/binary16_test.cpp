@@ -109,7 +109,9 @@ TEST(Binary16, RoundsToTheNearestHalfTiesToEven) {
       const auto down = static_cast<std::uint16_t>((h & 0x7fff) - 1);
       const double err_down = std::fabs(static_cast<double>(half_to_float(down)) - mag);
       ASSERT_LE(err, err_down) << x;
-      if (err == err_down) ASSERT_EQ(h & 1, 0) << "tie not to even: " << x;
+      if (err == err_down) {
+        ASSERT_EQ(h & 1, 0) << "tie not to even: " << x;
+      }
     }
     ASSERT_EQ(std::signbit(got), std::signbit(x)) << x;
   }
