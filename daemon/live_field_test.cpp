@@ -171,10 +171,10 @@ TEST(LiveField, F16FramesAreTheF32FramesRoundedToHalf) {
     for (const auto& [a, b] : {std::pair{&full.u, &half.u}, std::pair{&full.v, &half.v}}) {
       ASSERT_EQ(a->size(), b->size());
       for (std::size_t i = 0; i < a->size(); ++i) {
-        const double x = (*a)[i];
+        const auto x = static_cast<double>((*a)[i]);
         if (std::fabs(x) < 0x1p-14) continue;  // subnormal halves: absolute error 2^-25
         ++normal_values;
-        const double y = (*b)[i];
+        const auto y = static_cast<double>((*b)[i]);
         const double rel = std::fabs(y - x) / std::fabs(x);
         worst_rel = std::max(worst_rel, rel);
         // Truncation's error exceeds half an ulp for about half the values.

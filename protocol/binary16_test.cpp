@@ -100,7 +100,7 @@ TEST(Binary16, RoundsToTheNearestHalfTiesToEven) {
     const std::uint32_t b = bits(rng) | ((i & 1) ? 0x80000000u : 0u);
     const float x = std::bit_cast<float>(b);
     const std::uint16_t h = float_to_half(x);
-    const double got = half_to_float(h);
+    const auto got = static_cast<double>(half_to_float(h));
     const double mag = std::fabs(static_cast<double>(x));
     const auto up = static_cast<std::uint16_t>((h & 0x7fff) + 1);
     const double err = std::fabs(std::fabs(got) - mag);
