@@ -14,7 +14,7 @@
 
 namespace {
 
-int shared_counter = 0;  // written by two threads without a lock: the data race
+volatile int shared_counter = 0;  // written by two threads without a lock: the data race
 
 int heap_buffer_overflow() {
   std::vector<int> v(8);
@@ -41,9 +41,14 @@ int leak() {
   return 0;
 }
 
+// Many unsynchronised writes, not one each: TSan keeps a bounded history per location, and a
+// single pair of accesses went unreported about once in a hundred runs.
 int data_race() {
-  std::thread t([] { ++shared_counter; });
-  ++shared_counter;
+  constexpr int kWrites = 10000;
+  std::thread t([] {
+    for (int i = 0; i < kWrites; ++i) shared_counter = shared_counter + 1;
+  });
+  for (int i = 0; i < kWrites; ++i) shared_counter = shared_counter + 1;
   t.join();
   return 0;
 }
