@@ -16,18 +16,18 @@ namespace windlog::cli {
 namespace {
 
 nlohmann::json params_json(const store::OlesenValues& p) {
-  return {{"A", json_number(p.a)},
-          {"B", json_number(p.b)},
-          {"alpha", json_number(p.alpha)},
-          {"beta", json_number(p.beta)},
-          {"gamma", json_number(p.gamma)}};
+  return {{"A", finite_or_null(p.a)},
+          {"B", finite_or_null(p.b)},
+          {"alpha", finite_or_null(p.alpha)},
+          {"beta", finite_or_null(p.beta)},
+          {"gamma", finite_or_null(p.gamma)}};
 }
 
 // The standard errors: the five parameters' and, from schema v3, fm's and gm's.
 nlohmann::json std_error_json(const store::FitRow& f) {
   nlohmann::json j = params_json(f.std_error);
-  j["fm"] = json_number(f.fm_se);
-  j["gm"] = json_number(f.gm_se);
+  j["fm"] = finite_or_null(f.fm_se);
+  j["gm"] = finite_or_null(f.gm_se);
   return j;
 }
 
@@ -46,19 +46,19 @@ nlohmann::json fit_json(const store::FitRow& f) {
           {"created_ms", f.created_ms},
           {"stats",
            {{"count", f.sample_count},
-            {"mean_speed_ms", json_number(f.mean_speed_ms)},
-            {"max_speed_ms", json_number(f.max_speed_ms)},
-            {"sigma_ms", json_number(f.sigma_ms)},
-            {"ustar_ms", json_number(f.ustar_ms)},
-            {"turbulence_intensity", json_number(f.turbulence_intensity)}}},
+            {"mean_speed_ms", finite_or_null(f.mean_speed_ms)},
+            {"max_speed_ms", finite_or_null(f.max_speed_ms)},
+            {"sigma_ms", finite_or_null(f.sigma_ms)},
+            {"ustar_ms", finite_or_null(f.ustar_ms)},
+            {"turbulence_intensity", finite_or_null(f.turbulence_intensity)}}},
           {"params", params_json(f.params)},
           {"std_error", std_error_json(f)},
-          {"cost", json_number(f.cost)},
-          {"logrms_fit", json_number(f.logrms_fit)},
-          {"logrms_kaimal", json_number(f.logrms_kaimal)},
-          {"fm", json_number(f.fm)},
-          {"gm", json_number(f.gm)},
-          {"variance_ratio_exact", json_number(f.variance_ratio_exact)},
+          {"cost", finite_or_null(f.cost)},
+          {"logrms_fit", finite_or_null(f.logrms_fit)},
+          {"logrms_kaimal", finite_or_null(f.logrms_kaimal)},
+          {"fm", finite_or_null(f.fm)},
+          {"gm", finite_or_null(f.gm)},
+          {"variance_ratio_exact", finite_or_null(f.variance_ratio_exact)},
           {"iterations", f.iterations},
           {"converged", f.converged},
           {"mode", f.mode},

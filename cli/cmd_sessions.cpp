@@ -25,7 +25,7 @@ nlohmann::json session_json(const store::SessionRow& s) {
       {"duration_ms", s.duration_ms()},
       {"samples", s.sample_count},
       {"mean_speed_ms",
-       json_number(s.mean_speed_ms.value_or(std::numeric_limits<double>::quiet_NaN()))},
+       finite_or_null(s.mean_speed_ms.value_or(std::numeric_limits<double>::quiet_NaN()))},
       {"first_t_ms", opt_int(s.first_t_ms)},
       {"last_t_ms", opt_int(s.last_t_ms)},
       {"site", s.info.site},

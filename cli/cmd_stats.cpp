@@ -15,11 +15,11 @@ namespace {
 
 nlohmann::json stats_json(const wind::WindowStats& w) {
   return {{"count", w.count},
-          {"mean_speed_ms", json_number(w.mean_speed_ms)},
-          {"max_speed_ms", json_number(w.max_speed_ms)},
-          {"sigma_ms", json_number(w.sigma_ms)},
-          {"ustar_ms", json_number(w.ustar_ms)},
-          {"turbulence_intensity", json_number(w.turbulence_intensity)}};
+          {"mean_speed_ms", finite_or_null(w.mean_speed_ms)},
+          {"max_speed_ms", finite_or_null(w.max_speed_ms)},
+          {"sigma_ms", finite_or_null(w.sigma_ms)},
+          {"ustar_ms", finite_or_null(w.ustar_ms)},
+          {"turbulence_intensity", finite_or_null(w.turbulence_intensity)}};
 }
 
 void print_row(const std::string& label, const std::string& start, const wind::WindowStats& w) {

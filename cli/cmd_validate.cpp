@@ -122,16 +122,16 @@ nlohmann::json report_json(const Series& s, const ValidateCommandOptions& opt,
     const wind::PredictorSummary& sum = report.summary[p];
     predictors[std::string(wind::predictor_name(static_cast<wind::Predictor>(p)))] = {
         {"pairs", sum.windows},
-        {"median_dex", json_number(sum.median_dex)},
-        {"mean_dex", json_number(sum.mean_dex)},
-        {"near_bound_fraction", json_number(sum.near_bound_fraction)}};
+        {"median_dex", finite_or_null(sum.median_dex)},
+        {"mean_dex", finite_or_null(sum.mean_dex)},
+        {"near_bound_fraction", finite_or_null(sum.near_bound_fraction)}};
   }
   nlohmann::json pairs = nlohmann::json::array();
   for (const wind::WindowScore& w : report.pairs) {
     nlohmann::json scores = nlohmann::json::object();
     for (std::size_t p = 0; p < wind::kPredictorCount; ++p) {
       scores[std::string(wind::predictor_name(static_cast<wind::Predictor>(p)))] =
-          json_number(w.score_dex[p]);
+          finite_or_null(w.score_dex[p]);
     }
     pairs.push_back({{"start", w.start}, {"scores", std::move(scores)}});
   }

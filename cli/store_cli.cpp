@@ -47,10 +47,6 @@ void print_json(const nlohmann::json& j) {
   std::printf("%s\n", text.c_str());
 }
 
-nlohmann::json json_number(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
-}
-
 std::string format_duration(std::int64_t duration_ms) {
   const std::int64_t s = duration_ms > 0 ? duration_ms / 1000 : 0;
   return fmt::format("{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60);

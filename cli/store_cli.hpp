@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "protocol/server_message.hpp"
 #include "store/store.hpp"
 
 namespace windlog::cli {
@@ -25,8 +26,9 @@ int report_store_error(std::string_view cmd, const store::StoreError& error);
 // Prints j indented by 2 and a newline to stdout; invalid UTF-8 in strings becomes U+FFFD
 // instead of throwing.
 void print_json(const nlohmann::json& j);
-// A JSON number, or null for NaN (nlohmann would print NaN as null anyway; this says so).
-nlohmann::json json_number(double value);
+// A JSON number, or null for NaN and infinities: the daemon's one rule, so that `windlog`'s JSON
+// and the API's agree.
+using protocol::finite_or_null;
 // "HH:MM:SS" with hours unbounded (e.g. "8760:00:00"); negative durations clamp to 0.
 std::string format_duration(std::int64_t duration_ms);
 // A fixed-point number for tables, or "-" for NaN.

@@ -7,6 +7,7 @@
 
 #include "store/store.hpp"
 #include "tests/harness.hpp"
+#include "tests/store_read.hpp"
 
 namespace windlog::tests {
 namespace {
@@ -27,14 +28,6 @@ std::vector<double> logged_speeds(const fs::path& log) {
     out.push_back(j.at("si").get<double>());
   }
   return out;
-}
-
-store::Store open_read_only(const fs::path& db) {
-  store::OpenOptions o;
-  o.read_only = true;
-  auto s = store::Store::open(db.string(), o);
-  if (!s) throw std::runtime_error(s.error().describe());
-  return std::move(*s);
 }
 
 TEST(DaemonIngest, SimulatorSamplesReachTheStoreAndAFitAppears) {

@@ -11,6 +11,7 @@
 #include "drivers/lutron/reducer.hpp"
 #include "store/store.hpp"
 #include "tests/harness.hpp"
+#include "tests/store_read.hpp"
 
 namespace windlog::tests {
 namespace {
@@ -21,14 +22,6 @@ constexpr std::int64_t kStartMs = 1765596360000;  // --replay-start: 2025-12-13T
 std::vector<std::uint8_t> read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-store::Store open_read_only(const fs::path& db) {
-  store::OpenOptions o;
-  o.read_only = true;
-  auto s = store::Store::open(db.string(), o);
-  if (!s) throw std::runtime_error(s.error().describe());
-  return std::move(*s);
 }
 
 std::vector<store::SampleRow> stored_rows(const fs::path& db, store::SessionRow* session) {
