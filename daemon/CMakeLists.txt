@@ -17,8 +17,8 @@ windlog_module(windlog_daemon_config
 add_subdirectory(server)
 
 # The daemon's core: ingest, refit, live field, API and wiring.
-set(core_sources app.cpp app_hooks.cpp app_replay.cpp api.cpp fit_json.cpp high_band.cpp
-  ingest.cpp live_field.cpp live_model.cpp mqtt_bridge.cpp refit.cpp replay_file.cpp
+set(core_sources app.cpp app_hooks.cpp app_lifecycle.cpp app_replay.cpp api.cpp fit_json.cpp
+  high_band.cpp ingest.cpp live_field.cpp live_model.cpp mqtt_bridge.cpp refit.cpp replay_file.cpp
   replay_source.cpp)
 list(TRANSFORM core_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 windlog_version_sources(${CMAKE_CURRENT_SOURCE_DIR}/api.cpp)  # kVersion
