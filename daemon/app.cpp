@@ -244,11 +244,13 @@ void App::on_device(DeviceStatus status, const std::string& port, const std::str
 }
 
 void App::record_event(store::EventKind kind, const json& details) {
-  if (mqtt_) mqtt_->on_event(store::to_string(kind), details);
+  // One time for both, so that the published event and the stored row agree.
+  const std::int64_t t_ms = unix_time_ms();
+  if (mqtt_) mqtt_->on_event(t_ms, store::to_string(kind), details);
   if (!store_) return;
   store::EventRow e;
   e.session_id = session_;
-  e.t_ms = unix_time_ms();
+  e.t_ms = t_ms;
   e.kind = kind;
   e.details_json = details.dump(-1, ' ', false, json::error_handler_t::replace);
   if (auto r = store_->record_event(e); !r) {

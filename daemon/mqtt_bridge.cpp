@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "common/clock.hpp"
 #include "daemon/api.hpp"
 #include "daemon/log.hpp"
 #include "mqtt/discovery.hpp"
@@ -124,9 +123,9 @@ void MqttBridge::on_fit(const wind::FitResult& fit, std::optional<std::int64_t> 
   if (live) publish_state();
 }
 
-void MqttBridge::on_event(std::string_view kind, const json& details) {
+void MqttBridge::on_event(std::int64_t t_ms, std::string_view kind, const json& details) {
   json j = mqtt::origin_json({config_.site.station, run_.session_id});
-  j["t_ms"] = unix_time_ms();
+  j["t_ms"] = t_ms;
   j["kind"] = kind;
   j["details"] = details;
   publish_record(mqtt::kEventTopic, j, false);

@@ -36,7 +36,8 @@ class MqttBridge {
   // A fit as stored (fit_id unset if the store refused it); live: whether it became the model.
   void on_fit(const wind::FitResult& fit, std::optional<std::int64_t> fit_id,
               std::int64_t window_start_ms, std::int64_t window_end_ms, bool live);
-  void on_event(std::string_view kind, const nlohmann::json& details);
+  // A store event at t_ms (Unix ms, the stored row's time).
+  void on_event(std::int64_t t_ms, std::string_view kind, const nlohmann::json& details);
   void on_device(DeviceStatus status);
 
   // /api/status's "mqtt" object.
